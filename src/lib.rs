@@ -6,6 +6,8 @@ pub mod app;
 pub mod render;
 
 #[cfg(not(target_arch = "wasm32"))]
+pub mod analysis_figures;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod figures;

@@ -134,6 +134,15 @@ pub enum Error {
         /// Why.
         message: String,
     },
+    /// An analysis (push recovery, step-to-step stability, ground study) that cannot be done
+    /// as asked: the option or stage at fault (`phases`, `section`, `terrain` …) and why.
+    #[error("{part}: {message}")]
+    Analysis {
+        /// The option or stage.
+        part: String,
+        /// Why, in one line.
+        message: String,
+    },
     /// A simulation length that is not a positive number of seconds within the limit.
     #[error("duration must be a number of seconds in (0, {max}], got {value}")]
     Duration {

@@ -8,10 +8,11 @@
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
 //! `error` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
 //! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
-//! `sweep`, `timeline`.
+//! `sweep`, `timeline` → `analysis`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod compare;
 pub mod contact;
 pub mod control;

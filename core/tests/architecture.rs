@@ -20,6 +20,7 @@ const LAYERS: &[&[&str]] = &[
     &["preset"],
     &["run"],
     &["compare", "scenarios", "sweep", "timeline"],
+    &["analysis"],
 ];
 
 fn layer(module: &str) -> Option<usize> {

@@ -1,13 +1,17 @@
 //! The `biped` command line: `model` (cross-check the dynamics), `run` (a walk, its summary,
-//! trace and figures), `link` (a share link), `params` and `sweep` (robustness maps).
+//! trace and figures), `link` (a share link), `params` and `sweep` (robustness maps), and the
+//! analyses `push-recovery`, `stability` and `ground`.
 //!
 //! Errors never panic: every failure is reported as one line on stderr with exit code 2.
 
+mod ground_cmd;
 mod link_cmd;
 mod model_cmd;
 pub mod params_cmd;
 mod preset_arg;
+mod push_cmd;
 mod run_cmd;
+mod stability_cmd;
 mod sweep_cmd;
 
 /// Where `serve` puts the app; links default to it.
@@ -38,6 +42,28 @@ enum Command {
     /// Robustness sweep over up to three parameters (all cores, or one shard of a cluster
     /// job): results.jsonl, cells.csv, map.png; `sweep merge` joins shard outputs.
     Sweep(sweep_cmd::SweepArgs),
+    /// Push recovery: the largest forward and backward push at the torso survived at N phases
+    /// of a settled step, by bisection; with --out, push.json and push.png.
+    PushRecovery(push_cmd::PushArgs),
+    /// Step-to-step stability at the middle support moment: fixed point, Floquet multipliers,
+    /// 2-step cycle, gait sensitivity norm, basin; on rough terrain the step-to-step spread.
+    Stability(stability_cmd::StabilityArgs),
+    /// The ground behind section 4's "< 2000 N": the whole table over K_n × D_n with each
+    /// ground's static penetration, damping ratio and landing restitution.
+    Ground(ground_cmd::GroundArgs),
+}
+
+/// A rayon pool of `jobs` threads (default: every core).
+pub(crate) fn thread_pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
+    let jobs = match jobs {
+        Some(0) => return Err(CliError("--jobs: N = 0: give at least one thread".into())),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| CliError(format!("cannot start {jobs} threads: {e}")))
 }
 
 /// A failure to report: one line, exit code 2.
@@ -97,6 +123,9 @@ pub fn main() -> i32 {
         Command::Link(a) => link_cmd::run(a),
         Command::Params(a) => params_cmd::run(a),
         Command::Sweep(a) => sweep_cmd::run(a),
+        Command::PushRecovery(a) => push_cmd::run(a),
+        Command::Stability(a) => stability_cmd::run(a),
+        Command::Ground(a) => ground_cmd::run(a),
     };
     match result {
         Ok(()) => 0,

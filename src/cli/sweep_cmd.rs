@@ -14,7 +14,7 @@ use super::{preset_arg, CliError};
 use crate::sweep_map;
 use biped_core::preset::fragment;
 use biped_core::sweep::{
-    AxisDef, CellStats, Cells, Metric, RunRow, SeedsDef, Sweep, SweepDef, FALL_KINDS,
+    AxisDef, CellStats, Cells, Metric, RunRow, SeedsDef, Sweep, SweepDef, TieDef, FALL_KINDS,
 };
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -49,6 +49,10 @@ struct RunArgs {
     /// or KEY=V1,V2,… (repeatable, up to 3; the last varies fastest).
     #[arg(long = "axis", value_name = "KEY=LO:HI:N", required = true)]
     axis: Vec<String>,
+    /// Make KEY follow OTHER in every run, KEY=OTHER (repeatable): `--tie kt=kn --tie dtan=dn`
+    /// carries the ground's tangential constants with normal-constant axes.
+    #[arg(long = "tie", value_name = "KEY=OTHER")]
+    tie: Vec<String>,
     /// Seeds of random-step terrain: N (seeds 1..N) or a list S1,S2,… (other terrains: one run
     /// per cell).
     #[arg(long)]
@@ -173,6 +177,12 @@ fn sweep(a: RunArgs) -> Result<(), CliError> {
         duration: a.duration.or(base.until),
         tolerance: a.tolerance,
         metric: None,
+        ties: a
+            .tie
+            .iter()
+            .map(|t| TieDef::parse(t))
+            .collect::<Result<_, _>>()
+            .map_err(|e| CliError(format!("--tie {e}")))?,
     };
     let sweep = Sweep::new(&def).map_err(|e| CliError(format!("sweep: {e}")))?;
     let shard = shard_of(a.shard.as_deref(), a.shards, |k| std::env::var(k).ok())?;

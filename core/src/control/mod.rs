@@ -263,6 +263,44 @@ impl Controller {
         &self.step.plan
     }
 
+    /// Puts the controller where it stands just after the middle support moment of a step on
+    /// `s.support`, with the MSM speed it measures from `s`: eqs. (4)–(7) applied to that speed,
+    /// and the landing branch of eqs. (14)–(15) from the apex under the hip (eqs. 10–11), as a
+    /// normal step's MSM leaves it. What it carried from before the MSM (the pre-MSM branch,
+    /// which is not used again) is dropped. This is how a step-to-step analysis starts a walker
+    /// on the Poincaré section at the MSM from any state there, with a controller consistent
+    /// with that state (`analysis::section`).
+    pub fn resume_at_msm(&mut self, s: &Sensors, plant: &Plant) {
+        let p = self.params;
+        let m = measure(s, &plant.model.body);
+        let (x_n, _) = swing::nominal_touchdown(plant.mu, p.y_des);
+        let [x_hip, _] = m.hip;
+        let [v, _] = m.hip_rate;
+        let (alpha, saturated) = swing::touchdown_angle(plant.mu, p.y_des, p.k_v, v, p.v_des);
+        let x_c = swing::landing_placement(p.y_des, alpha);
+        let xa = x_hip.max(0.0).min(x_n - MIN_BRANCH);
+        let plan = SwingPlan {
+            x_start: x_hip,
+            x_n,
+            has_pre: false,
+            post_x: Cubic::hermite(xa, 0.0, 0.0, x_n, x_c, -1.0),
+            post_y: Cubic::hermite(xa, p.h1 - p.y_des, 0.0, x_n, -p.h2 - p.y_des, 0.0),
+            reach_curvature: reach_curvature(p.h1, p.h2, x_n),
+            ..SwingPlan::default()
+        };
+        self.support = Some(s.support);
+        self.step = StepMemory {
+            plan,
+            msm_done: true,
+            v_msm: v,
+            alpha,
+            x_c,
+            saturated,
+            last_x_hip: x_hip,
+            last_xd_hip: v,
+        };
+    }
+
     /// One control sample: measurements in, role-order torques (after the actuator limit) out.
     pub fn update(&mut self, s: &Sensors, plant: &Plant) -> RoleTorques {
         let body = &plant.model.body;

@@ -18,6 +18,11 @@
 //!   (`terrain=steps`, key `seed`); the seed replaces the base's. On every other terrain the
 //!   seed changes nothing, so such a cell has exactly one run (its `seed` is null). Without
 //!   seeds, every cell has one run with the base's seed.
+//! - Ties (`kt=kn`) make a parameter follow another in every run, so an axis over the ground's
+//!   normal stiffness can carry the tangential one with it. The tied key must not be an axis,
+//!   both keys must be numbers in the same unit, and every value the tied key takes must be in
+//!   its range (checked when the sweep is built). A run's link writes the tied value, so it
+//!   replays without the sweep.
 //! - The duration is the one given, else the base link's `until`, else 20 s. Every run's link
 //!   carries it as `until`, so `biped run --preset LINK` (and the browser) replays the run and
 //!   stops where the sweep did, with the same trace hash.
@@ -48,8 +53,8 @@ mod spec;
 
 pub use cells::{ramp, CellStats, Cells, Metric, FALL_KINDS, METRICS};
 pub use spec::{
-    AxisDef, AxisValue, SeedsDef, SweepDef, DEFAULT_TOLERANCE, MAX_AXES, MAX_AXIS_VALUES, MAX_RUNS,
-    MAX_SEEDS,
+    AxisDef, AxisValue, SeedsDef, SweepDef, TieDef, DEFAULT_TOLERANCE, MAX_AXES, MAX_AXIS_VALUES,
+    MAX_RUNS, MAX_SEEDS,
 };
 
 use crate::error::Error;
@@ -288,6 +293,7 @@ pub struct Sweep {
     seeds: Option<Vec<u64>>,
     duration: f64,
     tolerance: f64,
+    ties: Vec<(&'static Param, &'static Param)>,
     def: SweepDef,
     slots: Vec<RunSlot>,
     /// First run of each cell, and one past the last run at the end (cells' runs are
@@ -360,6 +366,7 @@ impl Sweep {
                 "the seed is already an axis: give seeds or a seed axis, not both",
             ));
         }
+        let ties = Self::ties(&def.ties, &axes, &base)?;
         let tolerance = def.tolerance.unwrap_or(DEFAULT_TOLERANCE);
         if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(sweep_err(
@@ -386,6 +393,7 @@ impl Sweep {
             seeds,
             duration,
             tolerance,
+            ties,
             slots: Vec::new(),
             cell_start: Vec::with_capacity(n_cells + 1),
             fingerprint: 0,
@@ -433,13 +441,78 @@ impl Sweep {
                 .join(","),
             None => "base".into(),
         };
-        format!(
+        let mut text = format!(
             "biped-sweep-{SWEEP_FORMAT}|{}|{}|seeds={seeds}|duration={:?}|tolerance={:?}",
             fragment(&self.base),
             axes.join("|"),
             self.duration,
             self.tolerance
-        )
+        );
+        // Written only when there are ties, so sweeps without them keep their fingerprints.
+        if !self.ties.is_empty() {
+            let t: Vec<String> = self
+                .ties
+                .iter()
+                .map(|(k, o)| format!("{}={}", k.key, o.key))
+                .collect();
+            text.push_str(&format!("|ties={}", t.join(",")));
+        }
+        text
+    }
+
+    /// Checks the ties against the axes and the base (see the module docs).
+    fn ties(
+        defs: &[TieDef],
+        axes: &[Axis],
+        base: &Preset,
+    ) -> Result<Vec<(&'static Param, &'static Param)>, Error> {
+        let mut out: Vec<(&'static Param, &'static Param)> = Vec::new();
+        for t in defs {
+            let part = format!("tie {}", short(&t.to_text()));
+            let look = |k: &str| {
+                param(k.trim())
+                    .filter(|p| !NOT_AN_AXIS.contains(&p.key))
+                    .ok_or_else(|| sweep_err(&part, format!("unknown key '{}'", short(k))))
+            };
+            let (key, to) = (look(&t.key)?, look(&t.to)?);
+            if key.key == to.key {
+                return Err(sweep_err(&part, "a key cannot follow itself"));
+            }
+            let numeric = |p: &Param| matches!(p.kind, Kind::Real | Kind::Int);
+            if !numeric(key) || !numeric(to) || key.unit != to.unit {
+                return Err(sweep_err(
+                    &part,
+                    format!(
+                        "{} ({}) cannot follow {} ({}): ties join numbers in the same unit",
+                        key.key, key.unit, to.key, to.unit
+                    ),
+                ));
+            }
+            if axes.iter().any(|a| a.param.key == key.key) {
+                return Err(sweep_err(
+                    &part,
+                    format!("{} is an axis: it cannot also follow {}", key.key, to.key),
+                ));
+            }
+            if out.iter().any(|(k, _)| k.key == key.key) {
+                return Err(sweep_err(&part, format!("{} is tied twice", key.key)));
+            }
+            if out.iter().any(|(k, _)| k.key == to.key) {
+                return Err(sweep_err(
+                    &part,
+                    format!("{} follows another key itself: tie to the axis", to.key),
+                ));
+            }
+            let values: Vec<f64> = match axes.iter().find(|a| a.param.key == to.key) {
+                Some(a) => a.values.clone(),
+                None => vec![base.get(to)],
+            };
+            for v in values {
+                key.check(v).map_err(|e| sweep_err(&part, e.to_string()))?;
+            }
+            out.push((key, to));
+        }
+        Ok(out)
     }
 
     /// The definition it was built from, made self-contained: the base as its link fragment,
@@ -524,6 +597,11 @@ impl Sweep {
         for (a, i) in self.axes.iter().zip(self.cell_index(c)) {
             // Values were range-checked when the axis was built.
             let _ = p.assign(a.param, a.values[i]);
+        }
+        for (key, to) in &self.ties {
+            // Checked against the key's range when the sweep was built.
+            let v = p.get(to);
+            let _ = p.assign(key, v);
         }
         p
     }
@@ -800,6 +878,38 @@ mod tests {
             duration: Some(1.0),
             ..SweepDef::default()
         }
+    }
+
+    #[test]
+    fn a_tied_key_follows_its_axis_and_old_fingerprints_stay() {
+        let plain = Sweep::new(&def(&["kn=1e5:1e7:3", "dn=1e3:1e5:3"])).unwrap();
+        let mut d = def(&["kn=1e5:1e7:3", "dn=1e3:1e5:3"]);
+        d.ties = vec![
+            TieDef::parse("kt=kn").unwrap(),
+            TieDef::parse("dtan=dn").unwrap(),
+        ];
+        let tied = Sweep::new(&d).unwrap();
+        assert!(!plain.canonical().contains("ties"));
+        assert_ne!(plain.fingerprint(), tied.fingerprint());
+        for r in 0..tied.runs() {
+            let p = tied.preset(r);
+            assert_eq!(p.contact.kt, p.contact.kn);
+            assert_eq!(p.contact.dt, p.contact.dn);
+            assert_eq!(plain.preset(r).contact.kt, 1e7);
+        }
+        assert_eq!(tied.preset(4).contact.kt, 1e6);
+        let bad = |t: &str, axes: &[&str]| {
+            let mut d = def(axes);
+            d.ties = vec![TieDef::parse(t).unwrap()];
+            Sweep::new(&d).unwrap_err().to_string()
+        };
+        assert!(bad("kt=kt", &["kn=1e5:1e7:3"]).contains("itself"));
+        assert!(bad("kt=vdes", &["kn=1e5:1e7:3"]).contains("same unit"));
+        assert!(bad("kn=kt", &["kn=1e5:1e7:3"]).contains("is an axis"));
+        assert!(bad("kt=nope", &["kn=1e5:1e7:3"]).contains("unknown key"));
+        assert!(bad("dtan=kn", &["kn=1e5:1e7:3"]).contains("same unit"));
+        // A value of the followed axis outside the tied key's range is refused up front.
+        assert!(bad("ydes=h1", &["h1=0.1:0.3:2"]).contains("ydes"));
     }
 
     #[test]

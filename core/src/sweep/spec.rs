@@ -39,6 +39,43 @@ pub struct SweepDef {
     /// The metric a map is coloured by (presentation only: not part of the sweep's identity).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub metric: Option<String>,
+    /// Parameters that follow another one in every run (`kt` = `kn`: the ground's tangential
+    /// stiffness tied to its normal one while `kn` is an axis).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ties: Vec<TieDef>,
+}
+
+/// A tie: in every run, parameter `key` takes the value of parameter `to` (an axis or the
+/// base's value). Both must be numbers in the same unit, and `key` must not be an axis.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TieDef {
+    /// The key that follows.
+    pub key: String,
+    /// The key it follows.
+    pub to: String,
+}
+
+impl TieDef {
+    /// Reads the CLI's `KEY=OTHER` (`kt=kn`).
+    pub fn parse(text: &str) -> Result<Self, Error> {
+        let t = text.trim();
+        match t.split_once('=') {
+            Some((k, o)) if !k.trim().is_empty() && !o.trim().is_empty() => Ok(Self {
+                key: k.trim().to_string(),
+                to: o.trim().to_string(),
+            }),
+            _ => Err(sweep_err(
+                format!("tie '{}'", short(t)),
+                "not KEY=OTHER (e.g. kt=kn)",
+            )),
+        }
+    }
+
+    /// The CLI form (what [`TieDef::parse`] reads).
+    pub fn to_text(&self) -> String {
+        format!("{}={}", self.key, self.to)
+    }
 }
 
 /// Seeds: `N` means seeds 1..N; a list is used as given.
@@ -220,11 +257,12 @@ const MAP_SEEDS: &str = "seeds";
 const MAP_DURATION: &str = "duration";
 const MAP_TOLERANCE: &str = "tol";
 const MAP_METRIC: &str = "metric";
+const MAP_TIE: &str = "tie";
 
 impl SweepDef {
     /// Reads the share link's map text: `;`-separated parts, each an axis in the CLI's form
     /// (`amp=0:0.03:8`, `terrain=flat,eq25`) or an option `seeds=N|S1,S2`, `duration=S`,
-    /// `tol=V`, `metric=NAME`. The base preset is the link's own (not part of the text).
+    /// `tol=V`, `metric=NAME`, `tie=KEY=OTHER` (repeatable). The base preset is the link's own (not part of the text).
     pub fn from_map_text(text: &str) -> Result<Self, Error> {
         let mut def = SweepDef::default();
         for part in text.split(';').map(str::trim).filter(|p| !p.is_empty()) {
@@ -241,6 +279,7 @@ impl SweepDef {
                 MAP_DURATION => def.duration = Some(num("duration")?),
                 MAP_TOLERANCE => def.tolerance = Some(num("tol")?),
                 MAP_METRIC => def.metric = Some(v.trim().to_string()),
+                MAP_TIE => def.ties.push(TieDef::parse(v)?),
                 _ => def.axes.push(AxisDef::parse(part)?),
             }
         }
@@ -262,6 +301,9 @@ impl SweepDef {
         }
         if let Some(m) = &self.metric {
             parts.push(format!("{MAP_METRIC}={m}"));
+        }
+        for t in &self.ties {
+            parts.push(format!("{MAP_TIE}={}", t.to_text()));
         }
         parts.join(";")
     }
@@ -308,5 +350,11 @@ mod tests {
         assert_eq!(d.seeds, Some(SeedsDef::Count(2)));
         assert_eq!(d.to_map_text(), t);
         assert!(SweepDef::from_map_text("amp=0:1:3;duration=abc").is_err());
+        let t = "kn=100000:100000000:4;dn=1000:1000000:4;tie=kt=kn;tie=dtan=dn";
+        let d = SweepDef::from_map_text(t).unwrap();
+        assert_eq!(d.ties.len(), 2);
+        assert_eq!(d.ties[1].to, "dn");
+        assert_eq!(d.to_map_text(), t);
+        assert!(SweepDef::from_map_text("kn=1:2:2;tie=kt").is_err());
     }
 }

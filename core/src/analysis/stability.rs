@@ -1,0 +1,683 @@
+//! Step-to-step stability of a gait: the fixed point of the return map at the MSM
+//! ([`super::section`]), its Floquet multipliers, a 2-step (limp) cycle when the 1-step one is
+//! unstable, the gait sensitivity norm for a change of ground height, the basin along the MSM
+//! speed, and the spread of the step-to-step map of the walk itself.
+//!
+//! # Procedure
+//! 1. Walk the preset from its initial state for `settle_steps` MSMs; the last crossing starts
+//!    Newton's method. The walk's own MSM speeds are the return map's points in the figure and
+//!    its [`Spread`] (from the sixth MSM on, as `biped run` counts them).
+//! 2. On terrain without a fixed point (any roughness: the ground under each step differs, so
+//!    the map changes from step to step) stop there and report the spread.
+//! 3. Newton on `P(z) = z` ([`maps::newton`], Jacobians by central differences at ε = 10⁻⁵ of
+//!    each coordinate's scale).
+//! 4. The multipliers: central-difference Jacobians at ε = 10⁻⁴ … 3·10⁻⁷ of the scales, and the
+//!    one where two neighbouring steps agree best ([`maps::checked_jacobian`]). Why a range: the
+//!    map is smooth only between the instants where the touchdown crosses a control sample (the
+//!    controller sees the new support leg one sample later), and there it jumps by up to a few
+//!    mm/s of MSM speed. Steps of 10⁻⁴ and more straddle such jumps and disagree wildly; from
+//!    about 10⁻⁵ down the Jacobian converges (the check records each level's multipliers and
+//!    its change, in multiplier units, to the level before). The multipliers describe the
+//!    smooth piece around the fixed point; the jumps are what keeps a continuous walk a few
+//!    tenths of a mm/s off the fixed point from step to step, reported as its spread.
+//! 5. If a multiplier is outside the unit circle, or Newton failed, Newton on `P∘P` from the
+//!    settled walk: a 2-step cycle and its multipliers.
+//! 6. On flat ground with a stable fixed point: the gait sensitivity norm ([`maps::gait_sensitivity`])
+//!    with step time and step length as gait indicators and one step up or down of the ground
+//!    between the support foot and the next landing as the disturbance `e` (m): `A`, `C` from
+//!    the Jacobian, `B`, `D` from central differences of ±`gsn_height_m`. The ledge is eq. (25)
+//!    with 1-m plateaus (ω = 1/m): up from plateau 0 (height 0) to plateau 1 (A sin 1) at
+//!    x = 0.5 m, down from plateau 2 (A sin 2) to plateau 3 (A sin 3) at x = 2.5 m, with A set
+//!    so the step is `e` and the support foot half the fixed point's step length before the
+//!    riser.
+//! 7. The basin along the MSM speed: from the fixed point with the hip's speed changed by `dv`
+//!    ([`Section::with_msm_speed`]), a continuous walk of `basin_steps` steps returns when it
+//!    does not fall and its last five MSM speeds are within `basin_tol_mps` of the fixed
+//!    point's. The edges are found by bisection outward from the fixed point
+//!    ([`bisect::largest_passing`]) to `basin_resolution_mps`.
+
+use super::bisect::{self, Threshold};
+use super::maps::{self, Multiplier, NewtonOptions};
+use super::section::{crossings, Section, COORDS, DIM, INDICATORS, SCALES};
+use crate::error::Error;
+use crate::metrics::SETTLE_STEPS;
+use crate::preset::{fragment, Preset};
+use crate::terrain::{Terrain, TerrainKind};
+use crate::walk::Walker;
+use nalgebra::DVector;
+use serde::Serialize;
+
+fn err(part: &str, message: impl Into<String>) -> Error {
+    Error::Analysis {
+        part: part.into(),
+        message: message.into(),
+    }
+}
+
+/// Settings of [`analyse`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StabilityOptions {
+    /// MSMs walked from the initial state before Newton starts.
+    pub settle_steps: usize,
+    /// Finite-difference steps of the multipliers' convergence check (fractions of the scales).
+    pub eps: Vec<f64>,
+    /// The check passes when neighbouring steps' multipliers agree within this.
+    pub fd_tol: f64,
+    /// Newton's settings.
+    pub newton: NewtonOptions,
+    /// A basin walk returns when its last five MSM speeds are this close to the fixed point's.
+    pub basin_tol_mps: f64,
+    /// Steps of a basin walk.
+    pub basin_steps: usize,
+    /// Width of the bisection's last bracket, m/s.
+    pub basin_resolution_mps: f64,
+    /// Ledge height of the gait sensitivity norm's central difference, m.
+    pub gsn_height_m: f64,
+    /// Length of the walk whose step-to-step spread is reported, s.
+    pub spread_duration_s: f64,
+    /// Points of the return map drawn along the MSM speed.
+    pub return_map_points: usize,
+}
+
+impl Default for StabilityOptions {
+    /// 20 settling steps (8 s); ε from 10⁻⁴ to 3·10⁻⁷ (see the module docs); Newton to 10⁻⁹ of
+    /// the scales; basin walks of 30 steps returning within 0.01 m/s, edges to 5 mm/s; a 1-mm
+    /// ledge; a 20-s walk for the spread; 41 points of the return map.
+    fn default() -> Self {
+        Self {
+            settle_steps: 20,
+            eps: vec![1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7],
+            fd_tol: 1e-3,
+            newton: NewtonOptions {
+                tol: 1e-9,
+                max_iter: 12,
+                eps: 1e-5,
+            },
+            basin_tol_mps: 0.01,
+            basin_steps: 30,
+            basin_resolution_mps: 0.005,
+            gsn_height_m: 1e-3,
+            spread_duration_s: 20.0,
+            return_map_points: 41,
+        }
+    }
+}
+
+/// A state on the section with the coordinates named (a JSON object in [`COORDS`] order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Named(pub [f64; DIM]);
+
+impl Serialize for Named {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(DIM))?;
+        for (k, v) in COORDS.iter().zip(self.0.iter()) {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+/// A point of a periodic gait on the section.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FixedPoint {
+    /// The reduced state.
+    pub state: Named,
+    /// Its MSM speed, m/s.
+    pub msm_speed_mps: f64,
+    /// The step that follows: MSM to MSM, s.
+    pub step_time_s: f64,
+    /// Its length, m.
+    pub step_length_m: f64,
+}
+
+/// The finite-difference check of the multipliers.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FdCheck {
+    /// The chosen ε.
+    pub eps: f64,
+    /// Its change to the next larger step, in multiplier units.
+    pub change: f64,
+    /// Whether that is within the tolerance.
+    pub converged: bool,
+    /// Every step tried with its multipliers and change.
+    pub levels: Vec<maps::FdLevel>,
+}
+
+/// A 2-step (limp) cycle.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TwoStep {
+    /// Its two points, in order.
+    pub fixed_points: Option<[FixedPoint; 2]>,
+    /// Newton's scaled residual on `P∘P`.
+    pub residual: f64,
+    /// Newton's steps.
+    pub iterations: usize,
+    /// The multipliers of `P∘P` (empty without a cycle).
+    pub floquet: Vec<Multiplier>,
+    /// Their largest modulus.
+    pub spectral_radius: Option<f64>,
+    /// Whether the cycle is stable.
+    pub stable: Option<bool>,
+    /// The multipliers' finite-difference check.
+    pub fd: Option<FdCheck>,
+}
+
+/// The gait sensitivity norm's parts.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Gsn {
+    /// The norm, ‖∂g/∂e‖₂ (mixed units, as Hobbelen and Wisse define it).
+    pub norm: f64,
+    /// The step time's part, s per m of ground height.
+    pub step_time_s_per_m: f64,
+    /// The step length's part, m per m.
+    pub step_length_m_per_m: f64,
+    /// Steps of the response summed.
+    pub steps: usize,
+    /// The ledge height of the central difference, m.
+    pub ledge_m: f64,
+}
+
+/// The basin along the MSM speed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Basin {
+    /// Search below the fixed point's speed (by how much slower the walker may be, m/s).
+    pub slower: Threshold,
+    /// Search above it.
+    pub faster: Threshold,
+    /// Tolerance of "returned", m/s.
+    pub tolerance_mps: f64,
+    /// Steps of each walk.
+    pub steps: usize,
+}
+
+/// The step-to-step map of a walk's MSM speeds, `v_n → v_{n+1}`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Spread {
+    /// Settled MSMs (from the sixth on).
+    pub msm_count: usize,
+    /// Their mean, m/s.
+    pub mean_mps: f64,
+    /// Standard deviation, m/s.
+    pub std_mps: f64,
+    /// Smallest, m/s.
+    pub min_mps: f64,
+    /// Largest, m/s.
+    pub max_mps: f64,
+    /// Least-squares slope of `v_{n+1} − mean` on `v_n − mean` (an empirical multiplier; null
+    /// for a constant speed).
+    pub slope: Option<f64>,
+    /// Standard deviation of what the slope leaves, m/s.
+    pub residual_std_mps: f64,
+    /// Largest change from one MSM to the next, m/s.
+    pub max_step_change_mps: f64,
+}
+
+/// Everything [`analyse`] reports (the JSON of `biped stability`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StabilityReport {
+    /// The preset's link fragment.
+    pub preset: String,
+    /// Its terrain kind.
+    pub terrain: &'static str,
+    /// Whether the terrain is the same under every step (flat, slope), so a fixed point can
+    /// exist.
+    pub periodic: bool,
+    /// The reduced coordinates, in the order of every state.
+    pub coordinates: [&'static str; DIM],
+    /// Their scales.
+    pub scales: [f64; DIM],
+    /// The fixed point of the 1-step map (null when Newton did not converge or the terrain has
+    /// none).
+    pub fixed_point: Option<FixedPoint>,
+    /// Newton's scaled residual at its last iterate (null on rough terrain).
+    pub residual: Option<f64>,
+    /// Newton's residuals, from the start.
+    pub newton_history: Vec<f64>,
+    /// The Floquet multipliers at the fixed point, largest first.
+    pub floquet: Vec<Multiplier>,
+    /// Their largest modulus.
+    pub spectral_radius: Option<f64>,
+    /// Whether the fixed point is stable (every multiplier inside the unit circle).
+    pub stable: Option<bool>,
+    /// The multipliers' finite-difference check.
+    pub fd: Option<FdCheck>,
+    /// The 2-step cycle, searched when the 1-step one is unstable or not found.
+    pub two_step: Option<TwoStep>,
+    /// The gait sensitivity norm (flat ground, stable fixed point).
+    pub gsn: Option<f64>,
+    /// Its parts.
+    pub gsn_parts: Option<Gsn>,
+    /// The MSM speeds from which the walker returns to the fixed point, m/s.
+    pub basin_msm_speed_mps: Option<[f64; 2]>,
+    /// The searches behind it.
+    pub basin: Option<Basin>,
+    /// The return map along the MSM speed: `[v_n, v_{n+1}]` from the fixed point with the
+    /// speed changed (points where the walker fell are left out).
+    pub return_map: Vec<[f64; 2]>,
+    /// The MSM speeds of the walk from the initial state (the settling walk, or the walk of the
+    /// spread on rough terrain), m/s.
+    pub walk_msm_speeds_mps: Vec<f64>,
+    /// The step-to-step spread of that walk.
+    pub spread: Option<Spread>,
+    /// Why something is missing (a fall, no fixed point), if anything is.
+    pub notes: Vec<String>,
+    /// Steps of the map evaluated (and walks of the basin), for the cost.
+    pub evaluations: usize,
+}
+
+/// The spread of a walk's MSM speeds (from the sixth on, as the summary counts them).
+pub fn spread(speeds: &[f64]) -> Option<Spread> {
+    let v: Vec<f64> = speeds.iter().copied().skip(SETTLE_STEPS).collect();
+    if v.len() < 2 {
+        return None;
+    }
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n;
+    let (mut sxx, mut sxy) = (0.0, 0.0);
+    for w in v.windows(2) {
+        sxx += (w[0] - mean) * (w[0] - mean);
+        sxy += (w[0] - mean) * (w[1] - mean);
+    }
+    let slope = (sxx > 0.0).then(|| sxy / sxx);
+    let pairs = (v.len() - 1) as f64;
+    let res = v
+        .windows(2)
+        .map(|w| {
+            let r = (w[1] - mean) - slope.unwrap_or(0.0) * (w[0] - mean);
+            r * r
+        })
+        .sum::<f64>()
+        / pairs;
+    Some(Spread {
+        msm_count: v.len(),
+        mean_mps: mean,
+        std_mps: libm::sqrt(var),
+        min_mps: v.iter().copied().fold(f64::INFINITY, f64::min),
+        max_mps: v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        slope,
+        residual_std_mps: libm::sqrt(res),
+        max_step_change_mps: v
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max),
+    })
+}
+
+/// Whether a terrain is the same under every step (a fixed point can exist).
+pub fn periodic(t: &Terrain) -> bool {
+    t.roughness() == 0.0
+}
+
+/// The step-to-step analysis of `p` (see the module docs). Errors are for input that cannot be
+/// analysed (a preset with timed events, options out of range); a gait that falls or has no
+/// fixed point is a report with notes.
+pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, Error> {
+    check_options(opts)?;
+    p.validate()?;
+    if !p.events.is_empty() {
+        return Err(err(
+            "preset",
+            "a link with timed events (e=…) has no periodic gait to analyse: remove the events",
+        ));
+    }
+    let setup = p.setup();
+    let mut r = StabilityReport {
+        preset: fragment(p),
+        terrain: p.terrain.kind_name(),
+        periodic: periodic(&setup.terrain),
+        coordinates: COORDS,
+        scales: SCALES,
+        fixed_point: None,
+        residual: None,
+        newton_history: Vec::new(),
+        floquet: Vec::new(),
+        spectral_radius: None,
+        stable: None,
+        fd: None,
+        two_step: None,
+        gsn: None,
+        gsn_parts: None,
+        basin_msm_speed_mps: None,
+        basin: None,
+        return_map: Vec::new(),
+        walk_msm_speeds_mps: Vec::new(),
+        spread: None,
+        notes: Vec::new(),
+        evaluations: 0,
+    };
+
+    // 1–2: the walk from the initial state: its return map, its spread, Newton's start.
+    let mut w = Walker::new(&setup)?;
+    let (walk, fall) = crossings(&mut w, usize::MAX, opts.spread_duration_s);
+    r.walk_msm_speeds_mps = walk.iter().map(|c| c.msm_speed).collect();
+    r.spread = spread(&r.walk_msm_speeds_mps);
+    if let Some(reason) = &fall {
+        r.notes.push(format!(
+            "the walk from the initial state falls after {} steps: {reason}",
+            walk.len()
+        ));
+        return Ok(r);
+    }
+    if !r.periodic {
+        r.notes.push(format!(
+            "the terrain ({}) differs under every step, so the step-to-step map changes from step to step and has no fixed point: its spread over {} s is reported",
+            r.terrain, opts.spread_duration_s
+        ));
+        return Ok(r);
+    }
+    if walk.len() < opts.settle_steps {
+        r.notes.push(format!(
+            "the walk takes {} steps in {} s, fewer than the {} to settle",
+            walk.len(),
+            opts.spread_duration_s,
+            opts.settle_steps
+        ));
+        return Ok(r);
+    }
+    let last = walk[opts.settle_steps - 1];
+    let section = Section::new(&setup, last.x_c)?;
+    let mut count = 0usize;
+    let mut f = |z: &[f64]| {
+        count += 1;
+        section.map(z)
+    };
+
+    // 3: Newton.
+    let newton = maps::newton(&mut f, &last.z, &SCALES, &opts.newton)?;
+    r.residual = Some(newton.residual);
+    r.newton_history = newton.history.clone();
+    let mut unstable_or_missing = !newton.converged;
+    if newton.converged {
+        let z: [f64; DIM] = to_state(&newton.z);
+        let c = section.step(&z)?;
+        r.fixed_point = Some(FixedPoint {
+            state: Named(z),
+            msm_speed_mps: section.msm_speed(&z)?,
+            step_time_s: c.step_time,
+            step_length_m: c.step_length,
+        });
+        // 4: the multipliers.
+        let j = maps::checked_jacobian(&mut f, &z, &SCALES, &opts.eps, opts.fd_tol)?;
+        let a = maps::state_block(&j.jacobian, DIM);
+        let m = maps::multipliers(&a)?;
+        let radius = maps::spectral_radius(&m);
+        r.floquet = m;
+        r.spectral_radius = Some(radius);
+        r.stable = Some(radius < 1.0);
+        unstable_or_missing = radius >= 1.0;
+        if !j.converged {
+            r.notes.push(format!(
+                "the multipliers did not converge in the finite-difference step: neighbouring steps differ by {:.2e} at best",
+                j.change
+            ));
+        }
+        r.fd = Some(FdCheck {
+            eps: j.eps,
+            change: j.change,
+            converged: j.converged,
+            levels: j.levels.clone(),
+        });
+        // 6: the gait sensitivity norm.
+        if radius < 1.0 {
+            match gsn(&section, &z, c.step_length, &j.jacobian, opts, &mut count) {
+                Ok(Some(g)) => {
+                    r.gsn = Some(g.norm);
+                    r.gsn_parts = Some(g);
+                }
+                Ok(None) => {}
+                Err(e) => r.notes.push(format!("gait sensitivity norm: {e}")),
+            }
+            if setup.terrain.kind() == TerrainKind::Slope {
+                r.notes.push(
+                    "the gait sensitivity norm's ground-height step is defined on flat ground only"
+                        .into(),
+                );
+            }
+        }
+    } else {
+        r.notes.push(format!(
+            "Newton did not find a 1-step fixed point: scaled residual {:.2e} after {} steps",
+            newton.residual, newton.iterations
+        ));
+    }
+
+    // 5: the 2-step cycle.
+    if unstable_or_missing {
+        let mut g = |z: &[f64]| {
+            count += 2;
+            let a = section.step(z)?;
+            section.map(&a.z)
+        };
+        let start = walk[opts.settle_steps - 2].z;
+        let n2 = maps::newton(&mut g, &start, &SCALES, &opts.newton)?;
+        let mut two = TwoStep {
+            fixed_points: None,
+            residual: n2.residual,
+            iterations: n2.iterations,
+            floquet: Vec::new(),
+            spectral_radius: None,
+            stable: None,
+            fd: None,
+        };
+        if n2.converged {
+            let za = to_state(&n2.z);
+            let ca = section.step(&za)?;
+            let cb = section.step(&ca.z)?;
+            two.fixed_points = Some([
+                FixedPoint {
+                    state: Named(za),
+                    msm_speed_mps: section.msm_speed(&za)?,
+                    step_time_s: ca.step_time,
+                    step_length_m: ca.step_length,
+                },
+                FixedPoint {
+                    state: Named(ca.z),
+                    msm_speed_mps: ca.msm_speed,
+                    step_time_s: cb.step_time,
+                    step_length_m: cb.step_length,
+                },
+            ]);
+            let j = maps::checked_jacobian(&mut g, &za, &SCALES, &opts.eps, opts.fd_tol)?;
+            let m = maps::multipliers(&maps::state_block(&j.jacobian, DIM))?;
+            let radius = maps::spectral_radius(&m);
+            two.floquet = m;
+            two.spectral_radius = Some(radius);
+            two.stable = Some(radius < 1.0);
+            two.fd = Some(FdCheck {
+                eps: j.eps,
+                change: j.change,
+                converged: j.converged,
+                levels: j.levels,
+            });
+        } else {
+            r.notes.push(format!(
+                "no 2-step cycle either: scaled residual {:.2e}",
+                n2.residual
+            ));
+        }
+        r.two_step = Some(two);
+    }
+
+    // 7: the basin and the return map along the MSM speed.
+    if let (Some(fp), Some(true)) = (&r.fixed_point, r.stable) {
+        let z = fp.state.0;
+        let v_star = fp.msm_speed_mps;
+        let returns = |dv: f64, count: &mut usize| -> Result<bool, Error> {
+            *count += 1;
+            let Ok(zp) = section.with_msm_speed(&z, dv) else {
+                return Ok(false);
+            };
+            let Ok(mut w) = section.walker(&zp) else {
+                return Ok(false);
+            };
+            let n = opts.basin_steps;
+            let (c, fall) = crossings(&mut w, n, n as f64 * super::section::MAX_STEP_TIME);
+            Ok(fall.is_none()
+                && c.len() == n
+                && c[n - 5..]
+                    .iter()
+                    .all(|c| (c.msm_speed - v_star).abs() <= opts.basin_tol_mps))
+        };
+        let res = opts.basin_resolution_mps;
+        let start = res * 8.0;
+        let faster = bisect::largest_passing(|x| returns(x, &mut count), start, 1.5, res)?;
+        let slower_max = (v_star - res).max(start);
+        let slower = bisect::largest_passing(|x| returns(-x, &mut count), start, slower_max, res)?;
+        r.basin_msm_speed_mps = Some([v_star - slower.passed, v_star + faster.passed]);
+        r.basin = Some(Basin {
+            slower,
+            faster,
+            tolerance_mps: opts.basin_tol_mps,
+            steps: opts.basin_steps,
+        });
+        // The return map over the basin and a little beyond.
+        let lo = (v_star - slower.failed.unwrap_or(slower.passed) - 0.05).max(0.05);
+        let hi = v_star + faster.failed.unwrap_or(faster.passed) + 0.05;
+        let n = opts.return_map_points.max(2);
+        for i in 0..n {
+            let v = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+            count += 1;
+            if let Ok(zp) = section.with_msm_speed(&z, v - v_star) {
+                if let Ok(c) = section.step(&zp) {
+                    r.return_map.push([v, c.msm_speed]);
+                }
+            }
+        }
+    }
+    r.evaluations = count;
+    Ok(r)
+}
+
+/// The gait sensitivity norm at fixed point `z` whose step is `step_length` long, with `jac`
+/// the checked Jacobian (state and the two indicators by state).
+fn gsn(
+    section: &Section,
+    z: &[f64; DIM],
+    step_length: f64,
+    jac: &nalgebra::DMatrix<f64>,
+    opts: &StabilityOptions,
+    count: &mut usize,
+) -> Result<Option<Gsn>, Error> {
+    if section.setup().terrain.kind() == TerrainKind::Slope {
+        return Ok(None);
+    }
+    let half = 0.5 * step_length;
+    let mut disturbed = |e: f64| -> Result<Vec<f64>, Error> {
+        *count += 1;
+        let (terrain, riser) = ledge(e);
+        section.on(terrain, riser - half)?.map(z)
+    };
+    let col = maps::derivative(&mut disturbed, opts.gsn_height_m)?;
+    let b = DVector::from_iterator(DIM, col.iter().take(DIM).copied());
+    let d = DVector::from_iterator(INDICATORS.len(), col.iter().skip(DIM).copied());
+    let a = maps::state_block(jac, DIM);
+    let c = jac.view((DIM, 0), (INDICATORS.len(), DIM)).into_owned();
+    Ok(maps::gait_sensitivity(&a, &b, &c, &d)?.map(|s| Gsn {
+        norm: s.norm,
+        step_time_s_per_m: s.per_output[0],
+        step_length_m_per_m: s.per_output[1],
+        steps: s.steps,
+        ledge_m: opts.gsn_height_m,
+    }))
+}
+
+/// Eq. (25) terrain with 1-m plateaus holding a single ledge of height `e` (m): up from plateau 0
+/// to plateau 1 for `e > 0`, down from plateau 2 to plateau 3 for `e < 0`; returns it with the
+/// riser's x.
+pub fn ledge(e: f64) -> (Terrain, f64) {
+    let omega = 1.0;
+    if e >= 0.0 {
+        let a = e / libm::sin(1.0);
+        (
+            Terrain::Eq25 {
+                amplitude: a,
+                omega,
+            },
+            0.5 / omega,
+        )
+    } else {
+        let a = e / (libm::sin(3.0) - libm::sin(2.0));
+        (
+            Terrain::Eq25 {
+                amplitude: a,
+                omega,
+            },
+            2.5 / omega,
+        )
+    }
+}
+
+fn to_state(z: &[f64]) -> [f64; DIM] {
+    let mut out = [0.0; DIM];
+    out.copy_from_slice(&z[..DIM]);
+    out
+}
+
+fn check_options(o: &StabilityOptions) -> Result<(), Error> {
+    let bad = |what: &str, m: String| Err(err(what, m));
+    if o.settle_steps < 3 || o.settle_steps > 1000 {
+        return bad(
+            "settle_steps",
+            format!("{} is not in 3..1000", o.settle_steps),
+        );
+    }
+    if o.eps.is_empty()
+        || o.eps
+            .iter()
+            .any(|e| !(e.is_finite() && *e > 0.0 && *e < 1.0))
+    {
+        return bad("eps", "finite-difference steps must be in (0, 1)".into());
+    }
+    if o.basin_steps < 5 || o.basin_steps > 1000 {
+        return bad(
+            "basin_steps",
+            format!("{} is not in 5..1000", o.basin_steps),
+        );
+    }
+    for (what, v, lo, hi) in [
+        ("basin_tol_mps", o.basin_tol_mps, 1e-6, 1.0),
+        ("basin_resolution_mps", o.basin_resolution_mps, 1e-4, 0.5),
+        ("gsn_height_m", o.gsn_height_m, 1e-6, 0.05),
+        ("spread_duration_s", o.spread_duration_s, 1.0, 3600.0),
+    ] {
+        if !(v.is_finite() && v >= lo && v <= hi) {
+            return bad(what, format!("{v} is not in {lo}..{hi}"));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ledge_has_the_height_asked_for_at_its_riser() {
+        for e in [1e-3, -1e-3, 0.02, -0.004] {
+            let (t, x) = ledge(e);
+            let step = t.height(x + 0.01) - t.height(x - 0.01);
+            assert!((step - e).abs() < 1e-15, "{e}: {step}");
+            // Flat for a metre around the riser on either side but the riser itself.
+            assert_eq!(t.height(x - 0.49), t.height(x - 0.01));
+            assert_eq!(t.height(x + 0.49), t.height(x + 0.01));
+        }
+    }
+
+    #[test]
+    fn spread_of_a_known_sequence() {
+        // Five settling values, then an alternating sequence around 0.7: slope −1.
+        let mut v = vec![0.0; SETTLE_STEPS];
+        for i in 0..10 {
+            v.push(if i % 2 == 0 { 0.71 } else { 0.69 });
+        }
+        let s = spread(&v).unwrap();
+        assert_eq!(s.msm_count, 10);
+        assert!((s.mean_mps - 0.7).abs() < 1e-12);
+        assert!((s.std_mps - 0.01).abs() < 1e-12);
+        assert!((s.slope.unwrap() + 1.0).abs() < 1e-9);
+        assert!(s.residual_std_mps < 1e-9);
+        assert!((s.max_step_change_mps - 0.02).abs() < 1e-12);
+    }
+}

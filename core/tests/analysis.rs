@@ -1,0 +1,65 @@
+//! The step-to-step analysis on the walker itself: a walker set on the section from a walk's
+//! own crossing takes that walk's next step (the controller's step memory is set consistently),
+//! and the Jacobian of the map predicts two steps of it.
+
+use biped_core::analysis::maps;
+use biped_core::analysis::section::{crossings, Section, DIM, SCALES};
+use biped_core::preset::builtin;
+use biped_core::walk::Walker;
+
+#[test]
+fn a_walker_set_on_the_section_takes_the_walks_own_next_step() {
+    let setup = builtin("flat").unwrap().setup();
+    let mut w = Walker::new(&setup).unwrap();
+    let (c, fall) = crossings(&mut w, 16, 20.0);
+    assert!(fall.is_none() && c.len() == 16);
+    let sec = Section::new(&setup, 0.0).unwrap();
+    for k in 8..15 {
+        let next = sec.step(&c[k].z).unwrap();
+        // The continuous walk's MSM falls between control samples, the map's on one: they
+        // differ by the sampling, a few mm/s at most.
+        assert!(
+            (next.msm_speed - c[k + 1].msm_speed).abs() < 5e-3,
+            "step {k}: {} vs {}",
+            next.msm_speed,
+            c[k + 1].msm_speed
+        );
+        assert!((next.step_length - c[k + 1].step_length).abs() < 5e-3);
+        assert!((next.step_time - c[k + 1].step_time).abs() < 5e-3);
+        assert!((sec.msm_speed(&c[k].z).unwrap() - c[k].msm_speed).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn the_jacobian_predicts_two_steps_of_the_walker() {
+    let setup = builtin("flat").unwrap().setup();
+    let mut w = Walker::new(&setup).unwrap();
+    let (c, _) = crossings(&mut w, 20, 20.0);
+    let sec = Section::new(&setup, c[19].x_c).unwrap();
+    let mut f = |z: &[f64]| sec.map(z);
+    let opts = maps::NewtonOptions {
+        tol: 1e-9,
+        max_iter: 12,
+        eps: 1e-5,
+    };
+    let n = maps::newton(&mut f, &c[19].z, &SCALES, &opts).unwrap();
+    assert!(n.converged, "{n:?}");
+    let j = maps::checked_jacobian(&mut f, &n.z, &SCALES, &[1e-5, 3e-6, 1e-6], 1e-3).unwrap();
+    assert!(j.converged);
+    let a = maps::state_block(&j.jacobian, DIM);
+    // A small perturbation in every coordinate, two steps of the map against A² δ.
+    let delta: Vec<f64> = (0..DIM)
+        .map(|i| 3e-6 * SCALES[i] * if i % 2 == 0 { 1.0 } else { -0.7 })
+        .collect();
+    let z0: Vec<f64> = n.z.iter().zip(&delta).map(|(z, d)| z + d).collect();
+    let z2 = sec.step(&sec.step(&z0).unwrap().z).unwrap().z;
+    let predicted = &a * &a * nalgebra::DVector::from_row_slice(&delta);
+    for i in 0..DIM {
+        let got = z2[i] - n.z[i];
+        assert!(
+            (got - predicted[i]).abs() <= 0.05 * predicted.amax() + 1e-9 * SCALES[i],
+            "coordinate {i}: {got} vs {}",
+            predicted[i]
+        );
+    }
+}
