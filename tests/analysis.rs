@@ -183,7 +183,7 @@ fn ground_study_cells_are_runs_that_replay() {
         "--kn",
         "1e6:1e7:2",
         "--dn",
-        "3e4:2e5:2",
+        "1e4:2e5:2",
         "--no-generalise",
         "--out",
         d,
@@ -203,7 +203,7 @@ fn ground_study_cells_are_runs_that_replay() {
     let rows = std::fs::read_to_string(dir.join("results.jsonl")).unwrap();
     let first: serde_json::Value = serde_json::from_str(rows.lines().next().unwrap()).unwrap();
     let link = first["link"].as_str().unwrap();
-    for k in ["kn=1000000&", "kt=1000000&", "dn=30000&", "dtan=30000&"] {
+    for k in ["kn=1000000&", "kt=1000000&", "dn=10000&", "dtan=10000&"] {
         assert!(link.contains(k), "{k} in {link}");
     }
     let (c, o, e) = biped(&["run", "--preset", link]);

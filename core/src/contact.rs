@@ -37,22 +37,41 @@ pub struct ContactParams {
 }
 
 impl Default for ContactParams {
-    /// K = 1e7 N/m^1.5 gives about 1.3 mm static penetration under the whole walker's weight
-    /// (460 N), a stiff ground for a 47-kg robot; D = 2e5 N·s/m^1.5 (D/K = 0.02 s) damps a foot
-    /// impact within a few milliseconds without a visible rebound, the ratio spatial_v2's examples
-    /// use; it makes the walker's contact about critically damped (ζ ≈ 0.7 for the whole body on
-    /// one leg) and a landing foot's impact nearly plastic. μ = 0.35 is a hard sole on a smooth
-    /// floor; with y_hip^des = 0.845 m it sets X_n = 0.148 m, steps of about 0.29 m, the
-    /// paper's ~52 steps in 20 s (docs/model.md, "Controller findings"). Outline geometry: see
-    /// [`crate::terrain`].
+    /// K = 1.8e6 N/m^1.5 and D = 3e4 N·s/m^1.5 (normal and tangential alike) are the ground the
+    /// study of section 4's table over K × D found (README, "The ground behind the 2000 N";
+    /// `biped ground`): the stiffest sensible ground on which the paper's case meets the whole
+    /// table, the vertical force below 2000 N included, and every generalisation case walks.
+    /// Physically: 4.0 mm of static penetration under the whole walker (460 N); eq. (2)'s d^1.5
+    /// is Hertz's law, and this K is a 3-cm rubber foot of contact modulus 7.8 MPa on a rigid
+    /// floor; the standing walker bounces on it at ζ = 0.34 and a landing returns 0.18 of its
+    /// speed. (The earlier default, K = 1e7 and D = 2e5, a hard-rubber foot with nearly plastic
+    /// landings, is [`ContactParams::hard`]: there every landing peaks at 3–4 kN.) μ = 0.35 is a
+    /// hard sole on a smooth floor; with y_hip^des = 0.845 m it sets X_n = 0.148 m, steps of
+    /// about 0.29 m, the paper's ~52 steps in 20 s (docs/model.md, "Controller findings").
+    /// Outline geometry: see [`crate::terrain`].
     fn default() -> Self {
+        Self {
+            kn: 1.8e6,
+            dn: 3.0e4,
+            kt: 1.8e6,
+            dt: 3.0e4,
+            mu: 0.35,
+            geometry: ContactGeometry::Outline,
+        }
+    }
+}
+
+impl ContactParams {
+    /// The earlier default ground (preset `paper-hard-ground`): K = 1e7 N/m^1.5 (1.3 mm static
+    /// penetration), D = 2e5 N·s/m^1.5 (D/K = 0.02 s, the ratio spatial_v2's examples use; the
+    /// standing walker at ζ ≈ 0.7, a landing nearly plastic, restitution 0.04).
+    pub fn hard() -> Self {
         Self {
             kn: 1.0e7,
             dn: 2.0e5,
             kt: 1.0e7,
             dt: 2.0e5,
-            mu: 0.35,
-            geometry: ContactGeometry::Outline,
+            ..Self::default()
         }
     }
 }
@@ -192,7 +211,7 @@ mod tests {
     use crate::terrain::FaceKind;
 
     fn flat() -> (ContactParams, Terrain) {
-        (ContactParams::default(), Terrain::Flat)
+        (ContactParams::hard(), Terrain::Flat)
     }
 
     #[test]

@@ -115,7 +115,7 @@ mod tests {
 
     #[test]
     fn a_seek_anywhere_is_the_run_at_that_sample() {
-        let p = parse_link("v=1&preset=paper&e=1.23:push=15,0,0.1&e=2.5:kv=1.1").preset;
+        let p = parse_link("v=1&preset=paper&e=1.23:push=10,0,0.1&e=2.5:kv=1.1").preset;
         let mut head = Run::new(&p).unwrap();
         let mut tl = Timeline::new(&head);
         let mut hashes = vec![head.walker().trace_hash()];

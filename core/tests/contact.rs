@@ -44,11 +44,12 @@ fn static_penetration_with_both_feet_down() {
 /// A foot sliding at 2 m/s into a riser of the eq. 25 terrain, 4 mm below the upper plateau: with
 /// the outline geometry the force grows continuously from zero, points back along the riser's
 /// normal and is bounded by eq. (2) at the distance travelled into the face; measured vertically
-/// it jumps at the riser to the force of a 4-mm-deep foot.
+/// it jumps at the riser to the force of a 4-mm-deep foot. On the hard ground
+/// (`ContactParams::hard`), where the jump is largest.
 #[test]
 fn foot_driven_into_a_riser_gets_a_bounded_force() {
     let terrain = Terrain::paper();
-    let p = ContactParams::default();
+    let p = ContactParams::hard();
     let xr = 0.5 / 15.0; // riser between plateau 0 (h = 0) and plateau 1 (h ≈ 8.4 mm)
     let h1 = terrain.height(xr + 1e-3);
     let y = h1 - 0.004;

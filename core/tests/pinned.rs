@@ -12,18 +12,20 @@ use biped_core::trace::{csv_header, csv_row};
 
 /// (link or built-in preset, trace hash after 20 s, FNV-1a 64 of the 20-s trace.csv text).
 const PINS: &[(&str, &str, &str)] = &[
-    ("paper", "9c895d5e5500d955", "491079ac29985523"),
+    ("paper", "28b00ecd05e3542e", "f76b1707dd25f082"),
     (
         "paper-position-control",
-        "ca1d2a52ad2ae752",
-        "2be772d646321590",
+        "1d0a1532bd9ef189",
+        "b8e9cbd1f4742210",
     ),
-    ("paper-pure-sign", "3ef66afa6dd46f82", "49348250ad740533"),
-    ("flat", "943a416a55cfb480", "6eb5ba9f25e5dd02"),
-    ("rough-steps", "39084da7413f86d4", "a4c7b38ebc01cbda"),
-    ("slow", "ca90aef03bf53c90", "9705db85e66b4df8"),
-    ("fast", "a7243b10ee8b719e", "74673f817b72ac96"),
-    ("vertical-risers", "c133f1f3fcc4b9ea", "4ed9a4bfbd79aa53"),
+    ("paper-pure-sign", "14e71c8c7b7443e6", "31c2bae9af0823c6"),
+    ("flat", "42a0c8c95a072e6c", "28f8290d0c7cb44c"),
+    ("rough-steps", "f274ed09bf35f448", "01f201232f1569f0"),
+    ("slow", "faaa70e65b9f1983", "e9071807e6615c51"),
+    ("fast", "b040646196ad77c1", "69e8dcfe33815bf9"),
+    ("vertical-risers", "e478a894775f9eb4", "b73593d29f9dcc7d"),
+    // The earlier default ground: the paper preset's trajectory before the ground changed.
+    ("paper-hard-ground", "9c895d5e5500d955", "491079ac29985523"),
 ];
 
 /// Links beyond the built-ins that must keep their trajectories too (terrains and options the
@@ -31,48 +33,48 @@ const PINS: &[(&str, &str, &str)] = &[
 const LINK_PINS: &[(&str, &str, &str)] = &[
     (
         "v=1&preset=rough-steps&seed=7",
-        "dea8dc488bebc92c",
-        "f0dbca84dc3f1345",
+        "822691af3f01cff2",
+        "100a1bf9f646c247",
     ),
     (
         "v=1&preset=paper&kv=1.2&terrain=slope&slope=0.03",
-        "a8960479e07f3444",
-        "fa563237ad00d3cb",
+        "4300a2c75e0efa71",
+        "ad1dae8cf2506e7d",
     ),
     (
         "v=1&preset=paper&terrain=steps&steph=0.04&stepw=0.05&seed=3",
-        "91b53d909815a542",
-        "3cfea006ea91207f",
+        "f5c93d2d8136f1db",
+        "13b5e47efae730ed",
     ),
     (
         "v=1&preset=paper&integ=rk4&dt=0.0002",
-        "2e9c1f4b64fd38a1",
-        "1f6757b68e77080d",
+        "918ca7760089ec4e",
+        "5625e1e8dc7bc9b6",
     ),
     (
         "v=1&preset=paper&swing=task&hctl=position&pff=false&amp=0.02&omega=25",
-        "838698bbd05aae9d",
-        "88d450295de80746",
+        "af68600538597719",
+        "e77ac9f06e65ad16",
     ),
     (
         "v=1&preset=flat&vdes=1.2&mu=0.6&tau0=gravity-row",
-        "f09a1e551710788b",
-        "f135945fa5069ebc",
+        "aac0f48966eebd94",
+        "e439ed6408fb8c0e",
     ),
     (
         "v=1&preset=slow&geom=vertical&side=left&vx0=0.3&sgrav=true&first=nominal",
-        "818e80c7fb275b53",
-        "9f86394a1ea61a30",
+        "2c695ea790a7dffa",
+        "73496300db1f619d",
     ),
     (
         "v=1&preset=paper&e=4:push=20,0,0.1&e=6.5:kv=1.1&e=6.5:swing=task&e=9:push=-5,3,0.25",
-        "6ee69473d366f294",
-        "ffe3ef392fa505cc",
+        "212e74e627188a2c",
+        "7e7a1c6171695c93",
     ),
     (
         "v=1&preset=rough-steps&e=3:push=-60,0,0.1&e=3.02:push=0,-10,0.05",
-        "49ae86e0f845b67e",
-        "e07875fee3cfd6e7",
+        "b40dbee0c884b556",
+        "770b1fa2c649edcd",
     ),
 ];
 

@@ -64,11 +64,29 @@ fn paper_preset_reproduces_section_4() {
         "step length CV {}",
         s.step_length_cv.unwrap_or(f64::NAN)
     );
-    // Paper: vertical force below 2000 N. Not reached (README, "Open problems"): each landing
-    // foot strikes at about 1 m/s. The figure we reach, asserted so a regression shows:
-    assert!(s.fy_max_n < 4500.0, "peak F_y {}", s.fy_max_n);
+    // Paper: vertical force below 2000 N throughout. Met on the default ground, the one the
+    // ground study found (README, "The ground behind the 2000 N"); on the earlier, harder
+    // ground every landing peaked at 3–4 kN (below).
+    assert!(s.fy_max_n < 2000.0, "peak F_y {}", s.fy_max_n);
+    assert_eq!(s.fy_over_bound_s, 0.0);
     // The desired force stays inside its clip, and the force loop tracks it between landings.
     assert!(s.rebounds <= 5, "rebounds {}", s.rebounds);
+}
+
+/// The ground question (README, "The ground behind the 2000 N"): on the earlier default ground
+/// (`paper-hard-ground`, K = 1e7, D = 2e5) the walk is the same but the landing impacts peak at
+/// about 4 kN; the damping of the ground, not the controller, sets the peak.
+#[test]
+fn the_hard_ground_meets_all_of_section_4_but_the_force() {
+    let (s, _) = walk(&preset("paper-hard-ground", &[]), 20.0);
+    let t = biped_core::analysis::ground::section4(&s, 0.7);
+    assert_eq!(t.failed, vec!["peak_force"], "{s:#?}");
+    assert!(s.fy_max_n > 3500.0 && s.fy_max_n < 4500.0, "{}", s.fy_max_n);
+    let (d, _) = walk(&preset("paper", &[]), 20.0);
+    assert!(
+        biped_core::analysis::ground::section4(&d, 0.7).all,
+        "{d:#?}"
+    );
 }
 
 #[test]
@@ -137,7 +155,8 @@ fn defaults_generalise_beyond_the_single_case() {
 /// controller, the vertical contact force will be much too large, which results in a rebound of
 /// the landing foot and a failure in walking". What we find (README, "The paper's ablation"): it
 /// depends on the servo's gains. The typical case walks, with more landing rebounds than the
-/// force loop; a stiff servo falls.
+/// force loop; a stiff servo falls, its force above the paper's 2000 N where the force loop's
+/// stays below.
 #[test]
 fn position_control_ablation_finding() {
     let (force, _) = walk(&preset("paper", &[]), 20.0);
@@ -157,7 +176,7 @@ fn position_control_ablation_finding() {
     let (stiff, _) = walk(&preset("paper-position-control", &["pkp=10000"]), 20.0);
     assert!(stiff.fell, "the stiff servo falls");
     assert!(
-        stiff.fy_max_n > 2.0 * force.fy_max_n,
+        stiff.fy_max_n > 2000.0 && stiff.fy_max_n > force.fy_max_n,
         "{} vs {}",
         stiff.fy_max_n,
         force.fy_max_n
@@ -173,16 +192,18 @@ fn literal_tau0_falls() {
 }
 
 /// docs/model.md, "Controller findings": pure sign() at 1 kHz. In our implementation the walker still walks, but the support
-/// hip torque switches between ±Γst2 and the support foot lifts off after nearly every landing.
+/// hip torque switches between ±Γst2, the support foot lifts off after landings and the torso
+/// sways more than with the boundary layers.
 #[test]
 fn pure_sign_walks_but_chatters() {
     let (layer, _) = walk(&preset("paper", &[]), 20.0);
     let (sign, _) = walk(&preset("paper-pure-sign", &[]), 20.0);
     assert!(!sign.fell, "{:?}", sign.fall_reason);
     assert!(
-        sign.rebounds as f64 >= 0.8 * sign.steps as f64,
-        "rebounds {}",
-        sign.rebounds
+        sign.rebounds >= 5 && sign.rebounds > 3 * layer.rebounds.max(1),
+        "rebounds {} vs {}",
+        sign.rebounds,
+        layer.rebounds
     );
     assert!(layer.rebounds <= 5);
     assert!(sign.torso_max_abs_rad > layer.torso_max_abs_rad);

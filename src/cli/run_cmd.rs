@@ -20,8 +20,8 @@ const FIGURE_SPAN: f64 = 600.0;
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
     /// A built-in preset (paper, paper-position-control, paper-pure-sign, flat, rough-steps,
-    /// slow, fast, vertical-risers), or a share link / its fragment (events `e=…` included; a
-    /// link with `a=…` is a comparison and runs both).
+    /// slow, fast, vertical-risers, paper-hard-ground), or a share link / its fragment (events
+    /// `e=…` included; a link with `a=…` is a comparison and runs both).
     #[arg(long, default_value = "paper")]
     preset: String,
     /// Compare with this run: --preset is run A, this one run B. Prints both summaries and the

@@ -358,6 +358,15 @@ pub static BUILTINS: &[Builtin] = &[
             ..paper()
         },
     },
+    Builtin {
+        name: "paper-hard-ground",
+        doc: "The paper's case on the earlier default ground: K = 1e7, D = 2e5 (1.3 mm, nearly plastic landings; peaks of 4 kN).",
+        make: || Preset {
+            base: "paper-hard-ground",
+            contact: ContactParams::hard(),
+            ..paper()
+        },
+    },
 ];
 
 /// The built-in preset called `name`.

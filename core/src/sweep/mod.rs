@@ -871,6 +871,7 @@ pub struct RunRow {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::ContactParams;
 
     fn def(axes: &[&str]) -> SweepDef {
         SweepDef {
@@ -895,7 +896,7 @@ mod tests {
             let p = tied.preset(r);
             assert_eq!(p.contact.kt, p.contact.kn);
             assert_eq!(p.contact.dt, p.contact.dn);
-            assert_eq!(plain.preset(r).contact.kt, 1e7);
+            assert_eq!(plain.preset(r).contact.kt, ContactParams::default().kt);
         }
         assert_eq!(tied.preset(4).contact.kt, 1e6);
         let bad = |t: &str, axes: &[&str]| {
