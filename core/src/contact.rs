@@ -43,7 +43,7 @@ impl Default for ContactParams {
     /// table, the vertical force below 2000 N included, and every generalisation case walks.
     /// Physically: 4.0 mm of static penetration under the whole walker (460 N); eq. (2)'s d^1.5
     /// is Hertz's law, and this K is a 3-cm rubber foot of contact modulus 7.8 MPa on a rigid
-    /// floor; the standing walker bounces on it at ζ = 0.34 and a landing returns 0.18 of its
+    /// floor; the standing walker bounces on it at ζ = 0.34 and a landing returns 0.17 of its
     /// speed. (The earlier default, K = 1e7 and D = 2e5, a hard-rubber foot with nearly plastic
     /// landings, is [`ContactParams::hard`]: there every landing peaks at 3–4 kN.) μ = 0.35 is a
     /// hard sole on a smooth floor; with y_hip^des = 0.845 m it sets X_n = 0.148 m, steps of

@@ -20,8 +20,9 @@
 //!    its change, in multiplier units, to the level before). The multipliers describe the
 //!    smooth piece around the fixed point; the jumps are what keeps a continuous walk a few
 //!    tenths of a mm/s off the fixed point from step to step, reported as its spread.
-//! 5. If a multiplier is outside the unit circle, or Newton failed, Newton on `P∘P` from the
-//!    settled walk: a 2-step cycle and its multipliers.
+//! 5. If a multiplier is outside the unit circle, or Newton failed, or the walk from the initial
+//!    state ends away from the fixed point, Newton on `P∘P` from the settled walk: a 2-step
+//!    cycle and its multipliers.
 //! 6. On flat ground with a stable fixed point: the gait sensitivity norm ([`maps::gait_sensitivity`])
 //!    with step time and step length as gait indicators and one step up or down of the ground
 //!    between the support foot and the next landing as the disturbance `e` (m): `A`, `C` from
@@ -53,6 +54,11 @@ fn err(part: &str, message: impl Into<String>) -> Error {
         message: message.into(),
     }
 }
+
+/// A fixed point or cycle whose Newton iteration stalls above its tolerance but within this
+/// scaled residual is reported as holding to within the map's roughness: the control samples make
+/// the map jump by about this much where a touchdown crosses one (see the module docs).
+pub const ROUGH_TOL: f64 = 1e-4;
 
 /// Settings of [`analyse`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -161,6 +167,9 @@ pub struct TwoStep {
     pub stable: Option<bool>,
     /// The multipliers' finite-difference check.
     pub fd: Option<FdCheck>,
+    /// Newton reached its tolerance (false: the cycle holds to within [`ROUGH_TOL`], the
+    /// map's roughness from the control samples).
+    pub exact: bool,
 }
 
 /// The gait sensitivity norm's parts.
@@ -230,6 +239,9 @@ pub struct StabilityReport {
     /// The fixed point of the 1-step map (null when Newton did not converge or the terrain has
     /// none).
     pub fixed_point: Option<FixedPoint>,
+    /// Whether Newton reached its tolerance (false: the point holds to within [`ROUGH_TOL`], the
+    /// map's roughness from the control samples; null without a fixed point).
+    pub fixed_point_exact: Option<bool>,
     /// Newton's scaled residual at its last iterate (null on rough terrain).
     pub residual: Option<f64>,
     /// Newton's residuals, from the start.
@@ -242,7 +254,8 @@ pub struct StabilityReport {
     pub stable: Option<bool>,
     /// The multipliers' finite-difference check.
     pub fd: Option<FdCheck>,
-    /// The 2-step cycle, searched when the 1-step one is unstable or not found.
+    /// The 2-step cycle, searched when the 1-step one is unstable or not found, or when the walk
+    /// from the initial state does not settle at it.
     pub two_step: Option<TwoStep>,
     /// The gait sensitivity norm (flat ground, stable fixed point).
     pub gsn: Option<f64>,
@@ -330,6 +343,7 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         coordinates: COORDS,
         scales: SCALES,
         fixed_point: None,
+        fixed_point_exact: None,
         residual: None,
         newton_history: Vec::new(),
         floquet: Vec::new(),
@@ -388,8 +402,10 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
     let newton = maps::newton(&mut f, &last.z, &SCALES, &opts.newton)?;
     r.residual = Some(newton.residual);
     r.newton_history = newton.history.clone();
-    let mut unstable_or_missing = !newton.converged;
-    if newton.converged {
+    let found = newton.converged || newton.residual <= ROUGH_TOL;
+    r.fixed_point_exact = found.then_some(newton.converged);
+    let mut unstable_or_missing = !found;
+    if found {
         let z: [f64; DIM] = to_state(&newton.z);
         let c = section.step(&z)?;
         r.fixed_point = Some(FixedPoint {
@@ -442,9 +458,28 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
             newton.residual, newton.iterations
         ));
     }
+    if found && !newton.converged {
+        r.notes.push(format!(
+            "the fixed point holds to a scaled residual of {:.2e}, not Newton's {:.0e}: the map jumps there (a touchdown crossing a control sample)",
+            newton.residual, opts.newton.tol
+        ));
+    }
 
-    // 5: the 2-step cycle.
-    if unstable_or_missing {
+    // 5: the 2-step cycle: when the 1-step one is unstable or missing, and also when the walk
+    // itself ends elsewhere (a stable fixed point can have a basin narrower than the walk's
+    // own start, which then settles in a limp).
+    let walk_elsewhere = r.fixed_point.as_ref().is_some_and(|fp| {
+        walk[walk.len().saturating_sub(5)..]
+            .iter()
+            .any(|c| (c.msm_speed - fp.msm_speed_mps).abs() > opts.basin_tol_mps)
+    });
+    if walk_elsewhere {
+        r.notes.push(format!(
+            "the walk from the initial state does not settle at the fixed point (its last MSM speeds differ by more than {} m/s)",
+            opts.basin_tol_mps
+        ));
+    }
+    if unstable_or_missing || walk_elsewhere {
         let mut g = |z: &[f64]| {
             count += 2;
             let a = section.step(z)?;
@@ -460,8 +495,10 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
             spectral_radius: None,
             stable: None,
             fd: None,
+            exact: false,
         };
-        if n2.converged {
+        two.exact = n2.converged;
+        if n2.converged || n2.residual <= ROUGH_TOL {
             let za = to_state(&n2.z);
             let ca = section.step(&za)?;
             let cb = section.step(&ca.z)?;
@@ -526,6 +563,11 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         let slower_max = (v_star - res).max(start);
         let slower = bisect::largest_passing(|x| returns(-x, &mut count), start, slower_max, res)?;
         r.basin_msm_speed_mps = Some([v_star - slower.passed, v_star + faster.passed]);
+        if slower.passed == 0.0 || faster.passed == 0.0 {
+            r.notes.push(format!(
+                "the basin is narrower than {res} m/s on at least one side: no walk from a speed that far off returned"
+            ));
+        }
         r.basin = Some(Basin {
             slower,
             faster,
