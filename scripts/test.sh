@@ -48,3 +48,6 @@ step "web: browser tests (headless Chromium: WebGPU, WebGL2, error pages)"
 
 step "web: robustness map in Web Workers (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 map.test.mjs)
+
+step "web: push test and live return map (WebGPU, WebGL2)"
+(cd tests/web && node --test --test-concurrency=1 analysis.test.mjs)

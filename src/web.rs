@@ -216,6 +216,110 @@ impl WebHandle {
     pub fn map_workers(&self, n: usize) {
         self.change(|a| a.map.workers = n);
     }
+
+    /// Starts the push test on the preset shown, with options as JSON (`{"phases": 8,
+    /// "duration_s": 0.1, …}`, any of `biped push-recovery`'s; "{}" for the defaults); "" or
+    /// why not.
+    pub fn push_test(&self, options: &str) -> String {
+        let opts: biped_core::analysis::push::PushOptions = match serde_json::from_str(options) {
+            Ok(o) => o,
+            Err(e) => return format!("push test: not push options: {e}"),
+        };
+        self.change(|a| {
+            let now = a.now_s();
+            let preset = a.driver.preset.clone();
+            a.push.start(&preset, opts, now).err().unwrap_or_default()
+        })
+        .unwrap_or_else(|| "the app is busy".into())
+    }
+
+    /// The push test as JSON: `done`, `total`, `running`, `mass_kg`, `phases` (as `biped
+    /// push-recovery` writes them), `notices`, `rect` of the chart.
+    pub fn push_state(&self) -> String {
+        self.with(|a| a.push.state_json())
+            .unwrap_or_else(|| "{}".into())
+    }
+
+    /// Opens the run of the largest push survived at phase `phase` (forward, or backward), as a
+    /// click on its bar does; "" or why not.
+    pub fn push_open(&self, phase: usize, backward: bool) -> String {
+        self.change(|a| match a.push.survived_link(phase, backward) {
+            Some(link) => {
+                a.open_link(&link);
+                String::new()
+            }
+            None => format!("push test: no result for phase {phase} yet"),
+        })
+        .unwrap_or_else(|| "the app is busy".into())
+    }
+
+    /// The live return map as JSON: `pairs`, `fixed_point`, `status`, `note`, `preset`, `rect`.
+    pub fn return_map_state(&self) -> String {
+        self.with(|a| a.return_map.state_json(&a.driver.walker.metrics.steps))
+            .unwrap_or_else(|| "{}".into())
+    }
+
+    /// For web/map-workers.js: the next analysis job instruction as JSON (`{"kind", "generation",
+    /// "spec", "runs"}` or `{"kind", "generation", "stop": true}`), or "". Push tests first.
+    pub fn job_request(&self) -> String {
+        self.with(|a| {
+            a.push
+                .take_request()
+                .or_else(|| a.return_map.take_request())
+                .map(|r| r.json())
+        })
+        .flatten()
+        .unwrap_or_default()
+    }
+
+    /// For web/map-workers.js: a worker's row of analysis job `kind`, `generation`.
+    pub fn job_row(&self, kind: &str, generation: u32, row: &str) {
+        self.change(|a| {
+            let now = a.now_s();
+            match kind {
+                crate::app::jobs::KIND_PUSH => a.push.add_row(generation.into(), row, now),
+                crate::app::jobs::KIND_FIXED => a.return_map.add_row(generation.into(), row),
+                _ => {}
+            }
+        });
+    }
+
+    /// For web/map-workers.js: a worker failed on analysis job `kind`, `generation`.
+    pub fn job_failed(&self, kind: &str, generation: u32, message: &str) {
+        self.change(|a| match kind {
+            crate::app::jobs::KIND_PUSH => a.push.failed(generation.into(), message),
+            crate::app::jobs::KIND_FIXED => a.return_map.failed(generation.into(), message),
+            _ => {}
+        });
+    }
+}
+
+/// An analysis job in a Web Worker (web/map-worker.js): a push test's searches or the fixed
+/// point of the return map, one run at a time ([`crate::app::jobs::Runner`], the desktop's too).
+#[wasm_bindgen]
+pub struct AnalysisRunner {
+    runner: crate::app::jobs::Runner,
+}
+
+#[wasm_bindgen]
+impl AnalysisRunner {
+    /// Builds the job of `kind` ("push", "fixed") from its JSON spec; throws the reason.
+    #[wasm_bindgen(constructor)]
+    pub fn new(kind: &str, spec: &str) -> Result<AnalysisRunner, JsValue> {
+        crate::app::jobs::Runner::new(kind, spec)
+            .map(|runner| Self { runner })
+            .map_err(|e| JsValue::from_str(&e))
+    }
+
+    /// Number of runs.
+    pub fn runs(&self) -> usize {
+        self.runner.runs()
+    }
+
+    /// Run `index`: its row as JSON.
+    pub fn run(&self, index: usize) -> Result<String, JsValue> {
+        self.runner.run(index).map_err(|e| JsValue::from_str(&e))
+    }
 }
 
 /// One sweep in a Web Worker: built once from the definition, then one run at a time. The

@@ -96,6 +96,16 @@ window.biped = {
   map_results: () => call('', (h) => h.map_results()),
   /** Worker count and per-run times of the current map (benchmarks). */
   map_pool: () => (pool ? pool.stats() : null),
+  /** Starts the push test (biped push-recovery) on the preset shown, in the map's workers;
+   * options as JSON or an object ({phases, duration_s, tolerance_mps, settle_steps,
+   * walk_after_s, settled_window_s, resolution_ns}, all optional); "" or why not. */
+  push_test: (opts = {}) => call('the app has not started', (h) => h.push_test(typeof opts === 'string' ? opts : JSON.stringify(opts))),
+  /** The push test as JSON: done, total, running, mass_kg, phases, notices, rect. */
+  push_state: () => call('{}', (h) => h.push_state()),
+  /** Opens the run of the largest push survived at PHASE (index), forward or backward; "" or why not. */
+  push_open: (phase, backward = false) => call('the app has not started', (h) => h.push_open(Number(phase), Boolean(backward))),
+  /** The live return map as JSON: pairs [v_n, v_n+1], fixed_point, status, note, rect. */
+  return_map_state: () => call('{}', (h) => h.return_map_state()),
   /** Did the app panic? */
   panicked: () => (handle ? safe(() => handle.has_panicked(), false) : false),
   /** Why the page could not start or stopped ({kind, title, detail}), or null. */

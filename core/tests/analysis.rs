@@ -63,3 +63,23 @@ fn the_jacobian_predicts_two_steps_of_the_walker() {
         );
     }
 }
+
+#[test]
+fn the_quick_fixed_point_is_the_analysis_fixed_point_bit_for_bit() {
+    use biped_core::analysis::stability::{analyse, fixed_point, StabilityOptions};
+    let p = builtin("flat").unwrap();
+    let opts = StabilityOptions {
+        basin_steps: 5,
+        basin_resolution_mps: 0.1,
+        return_map_points: 2,
+        ..StabilityOptions::default()
+    };
+    let full = analyse(&p, &opts).unwrap();
+    let quick = fixed_point(&p, &opts).unwrap();
+    let (a, b) = (full.fixed_point.unwrap(), quick.fixed_point.unwrap());
+    assert_eq!(a.msm_speed_mps.to_bits(), b.msm_speed_mps.to_bits());
+    assert_eq!(a.state, b.state);
+    assert_eq!(full.spectral_radius, quick.spectral_radius);
+    let rough = fixed_point(&builtin("paper").unwrap(), &opts).unwrap();
+    assert!(rough.fixed_point.is_none() && !rough.periodic);
+}

@@ -4,8 +4,11 @@
 pub mod download;
 pub mod driver;
 pub mod history;
+pub mod jobs;
 pub mod panel;
 pub mod plots;
+pub mod push_test;
+pub mod return_map;
 pub mod robustness;
 pub mod url;
 
@@ -26,6 +29,9 @@ const SIM_SHARE: f64 = 0.4;
 const SIM_BUDGET_S: (f64, f64) = (0.006, 0.04);
 /// How long a status message stays, s.
 const TOAST_S: f64 = 6.0;
+/// Smallest side of the phase plane and the return map stacked above each other, px (lower
+/// panels put them side by side).
+const MIN_SIDE: f32 = 150.0;
 /// Length of a contact-force arrow per newton, m (0.3 m per kN).
 const FORCE_SCALE_M_PER_N: f64 = 0.3 / 1000.0;
 
@@ -58,6 +64,10 @@ pub struct TunerApp {
     pub toast: Option<(String, f64)>,
     /// The Robustness view.
     pub map: robustness::Robustness,
+    /// The push test (its searches run in the robustness view's workers).
+    pub push: push_test::PushTest,
+    /// The live return map beside the phase plane.
+    pub return_map: return_map::ReturnMap,
     url: url::UrlSync,
     force_entry: bool,
     render_ok: bool,
@@ -126,6 +136,8 @@ impl TunerApp {
             show_plots: true,
             toast: None,
             map,
+            push: push_test::PushTest::default(),
+            return_map: return_map::ReturnMap::default(),
             url,
             force_entry: false,
             render_ok,
@@ -359,6 +371,9 @@ impl TunerApp {
             ui.checkbox(&mut self.show_plots, "plots");
             ui.toggle_value(&mut self.map.open, "Robustness map")
                 .on_hover_text("The outcome over a grid of two parameters around this preset, computed in the background");
+            ui.toggle_value(&mut self.push.open, "Push test").on_hover_text(
+                "The largest push at the torso survived at each phase of a step (biped push-recovery), computed in the background",
+            );
         });
     }
 
@@ -688,16 +703,42 @@ impl TunerApp {
             .show(ui, |ui| {
                 let full = ui.available_rect_before_wrap();
                 let phase_w = (full.width() * 0.32).clamp(180.0, 380.0).min(full.height());
+                // The phase plane at the top right and the live return map below it, or beside
+                // it (to its left) when the panel is too low for two squares.
+                let stacked = full.height() >= 2.0 * MIN_SIDE + 6.0;
+                let side = if stacked {
+                    phase_w.min((full.height() - 6.0) * 0.5)
+                } else {
+                    phase_w.min(full.height())
+                };
+                let right = if stacked {
+                    phase_w
+                } else {
+                    2.0 * phase_w + 6.0
+                };
                 let scene_rect = egui::Rect::from_min_max(
                     full.min,
-                    egui::pos2(full.max.x - phase_w - 6.0, full.max.y),
+                    egui::pos2(full.max.x - right - 6.0, full.max.y),
                 );
                 let phase_rect = egui::Rect::from_min_size(
                     egui::pos2(full.max.x - phase_w, full.min.y),
-                    egui::vec2(phase_w, phase_w.min(full.height())),
+                    egui::vec2(phase_w, side),
                 );
+                let map_rect = if stacked {
+                    egui::Rect::from_min_size(
+                        egui::pos2(full.max.x - phase_w, phase_rect.max.y + 6.0),
+                        egui::vec2(phase_w, side),
+                    )
+                } else {
+                    egui::Rect::from_min_size(
+                        egui::pos2(full.max.x - 2.0 * phase_w - 6.0, full.min.y),
+                        egui::vec2(phase_w, side),
+                    )
+                };
                 self.scene(ui, scene_rect);
                 self.phase_plot(ui, phase_rect);
+                let steps = &self.driver.walker.metrics.steps;
+                self.return_map.show(ui, map_rect, steps);
                 ui.allocate_rect(full, egui::Sense::hover());
             });
         changes
@@ -735,6 +776,21 @@ impl TunerApp {
         }
     }
 
+    /// The push test's and the return map's frame: follow the preset, collect rows, draw the
+    /// window, open a run the user clicked.
+    fn analyses(&mut self, ui: &egui::Ui, now_s: f64) {
+        self.return_map.tick(now_s, &self.driver.preset);
+        self.push.tick(now_s);
+        self.push.window(ui.ctx(), &self.driver.preset, now_s);
+        if let Some(link) = self.push.open_request.take() {
+            self.open_link(&link);
+        }
+        if self.push.running() || self.return_map.fixed == return_map::Fixed::Computing {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(100));
+        }
+    }
+
     /// Frame statistics: exponential averages of the frame interval and of the update's cost.
     fn update_stats(&mut self, update_ms: f64) {
         self.stats.frames += 1;
@@ -766,6 +822,7 @@ impl eframe::App for TunerApp {
         let changes = self.layout(ui);
         self.apply_changes(ui, &changes);
         self.robustness(ui, map_now);
+        self.analyses(ui, map_now);
         let frag = self.full_fragment();
         self.url.publish(
             &frag,

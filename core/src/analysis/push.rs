@@ -335,7 +335,7 @@ impl Prepared {
 }
 
 /// The result of one phase and direction.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Search {
     /// The phase's index.
     pub phase_index: usize,

@@ -558,7 +558,7 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
                     .all(|c| (c.msm_speed - v_star).abs() <= opts.basin_tol_mps))
         };
         let res = opts.basin_resolution_mps;
-        let start = res * 8.0;
+        let start = (res * 8.0).min(1.5);
         let faster = bisect::largest_passing(|x| returns(x, &mut count), start, 1.5, res)?;
         let slower_max = (v_star - res).max(start);
         let slower = bisect::largest_passing(|x| returns(-x, &mut count), start, slower_max, res)?;
@@ -590,6 +590,89 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
     }
     r.evaluations = count;
     Ok(r)
+}
+
+/// The fixed point alone, as [`analyse`] finds it (the same walk, Newton and convergence check,
+/// so the same bits), without the 2-step cycle, the GSN and the basin: what the tuner's live
+/// return map marks.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct QuickFixedPoint {
+    /// The preset's link fragment.
+    pub preset: String,
+    /// Whether the terrain allows a fixed point.
+    pub periodic: bool,
+    /// The fixed point (null without one).
+    pub fixed_point: Option<FixedPoint>,
+    /// Whether Newton reached its tolerance.
+    pub exact: Option<bool>,
+    /// Newton's scaled residual.
+    pub residual: Option<f64>,
+    /// The largest modulus of the multipliers.
+    pub spectral_radius: Option<f64>,
+    /// Why there is none, if there is none.
+    pub note: Option<String>,
+}
+
+/// [`QuickFixedPoint`] of `p`.
+pub fn fixed_point(p: &Preset, opts: &StabilityOptions) -> Result<QuickFixedPoint, Error> {
+    check_options(opts)?;
+    p.validate()?;
+    let setup = p.setup();
+    let mut q = QuickFixedPoint {
+        preset: fragment(p),
+        periodic: periodic(&setup.terrain),
+        fixed_point: None,
+        exact: None,
+        residual: None,
+        spectral_radius: None,
+        note: None,
+    };
+    if !q.periodic {
+        q.note = Some(format!(
+            "the terrain ({}) differs under every step: no fixed point",
+            p.terrain.kind_name()
+        ));
+        return Ok(q);
+    }
+    let mut w = Walker::new(&setup)?;
+    let (walk, fall) = crossings(&mut w, usize::MAX, opts.spread_duration_s);
+    if let Some(reason) = fall {
+        q.note = Some(format!(
+            "the walk falls after {} steps: {reason}",
+            walk.len()
+        ));
+        return Ok(q);
+    }
+    if walk.len() < opts.settle_steps {
+        q.note = Some(format!("the walk takes only {} steps", walk.len()));
+        return Ok(q);
+    }
+    let last = walk[opts.settle_steps - 1];
+    let section = Section::new(&setup, last.x_c)?;
+    let mut f = |z: &[f64]| section.map(z);
+    let newton = maps::newton(&mut f, &last.z, &SCALES, &opts.newton)?;
+    q.residual = Some(newton.residual);
+    if !(newton.converged || newton.residual <= ROUGH_TOL) {
+        q.note = Some(format!(
+            "Newton found no 1-step fixed point (scaled residual {:.1e})",
+            newton.residual
+        ));
+        return Ok(q);
+    }
+    q.exact = Some(newton.converged);
+    let z = to_state(&newton.z);
+    let c = section.step(&z)?;
+    q.fixed_point = Some(FixedPoint {
+        state: Named(z),
+        msm_speed_mps: section.msm_speed(&z)?,
+        step_time_s: c.step_time,
+        step_length_m: c.step_length,
+    });
+    let j = maps::checked_jacobian(&mut f, &z, &SCALES, &opts.eps, opts.fd_tol)?;
+    q.spectral_radius = Some(maps::spectral_radius(&maps::multipliers(
+        &maps::state_block(&j.jacobian, DIM),
+    )?));
+    Ok(q)
 }
 
 /// The gait sensitivity norm at fixed point `z` whose step is `step_length` long, with `jac`
