@@ -10,6 +10,7 @@
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { ARTIFACTS, BIPED_BIN, cliRun, colourStats, decodePng, launch, sleep, startServer } from './common.mjs';
@@ -177,6 +178,26 @@ for (const backend of BACKENDS) {
       assert.match(m.note, /no fixed point/);
       // A push test on a walk that cannot be pushed is refused with a reason, not a hang.
       assert.match(await page.evaluate(() => window.biped.push_test({ phases: 0 })), /phases/);
+    });
+
+    test('a map with tied keys (the ground study in the tuner) equals biped sweep --tie', { timeout: T_TEST }, async () => {
+      const page = main.page;
+      const spec = { axes: [{ key: 'kn', lo: 1e6, hi: 1e7, n: 2 }, { key: 'dn', values: [10000, 30000] }], ties: [{ key: 'kt', to: 'kn' }, { key: 'dtan', to: 'dn' }], duration: 2 };
+      assert.equal(await page.evaluate((sp) => window.biped.map(JSON.stringify(sp)), spec), '');
+      await until(page, () => {
+        const m = JSON.parse(window.biped.map_state());
+        return m.total === 4 && m.done === 4 && !m.running;
+      }, null, 'the tied map to complete');
+      const m = JSON.parse(await page.evaluate(() => window.biped.map_state()));
+      assert.match(m.cells[0].link, /kn=1000000&dn=10000&kt=1000000&dtan=10000/);
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'biped-tie-'));
+      try {
+        execFileSync(BIPED_BIN, ['sweep', '--preset', m.spec.preset, '--duration', '2', '--axis', 'kn=1e6:1e7:2', '--axis', 'dn=10000,30000', '--tie', 'kt=kn', '--tie', 'dtan=dn', '--out', dir]);
+        assert.equal(await page.evaluate(() => window.biped.map_results()), fs.readFileSync(path.join(dir, 'results.jsonl'), 'utf8'));
+      } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+      }
+      assert.match(await page.evaluate(() => window.biped.map(JSON.stringify({ axes: [{ key: 'kn', values: [1000000] }], ties: [{ key: 'kt', to: 'kt' }] }))), /itself/);
     });
 
     test('no console errors or uncaught exceptions', () => {
