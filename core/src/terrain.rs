@@ -29,6 +29,9 @@ pub enum Terrain {
         amplitude: f64,
         /// ω, 1/m (paper: 15).
         omega: f64,
+        /// Base incline under the plateaus, rad (0: the paper's level terrain; see
+        /// [`Terrain::incline`]).
+        incline: f64,
     },
     /// Random plateaus: plateau `k = round(x / width)` has height `height·(U_k − ½)` with `U_k`
     /// uniform in [0, 1) from a counter-based generator seeded by `seed`; plateau 0 (where the
@@ -40,6 +43,8 @@ pub enum Terrain {
         width: f64,
         /// Generator seed.
         seed: u64,
+        /// Base incline under the plateaus, rad (0: level; see [`Terrain::incline`]).
+        incline: f64,
     },
     /// A constant slope through the origin, `g(x) = x·tan(angle)`.
     Slope {
@@ -131,6 +136,24 @@ impl Terrain {
         Terrain::Eq25 {
             amplitude: PAPER_AMPLITUDE,
             omega: PAPER_OMEGA,
+            incline: 0.0,
+        }
+    }
+
+    /// The base incline β under a plateau profile, rad (0 for the other profiles).
+    ///
+    /// With β ≠ 0 the plateau profile is *sheared* onto the line `x·tan β`: plateau k's top is
+    /// the inclined segment `y = h_k + x·tan β` over the same x-interval, and the risers stay
+    /// vertical at the same x, so a riser's height, `h_{k+1} − h_k`, is unchanged. Outline
+    /// penetration is then the perpendicular distance to the inclined top (normal
+    /// `(−sin β, cos β)`), the horizontal distance to the exposed part of a riser, or the
+    /// distance to the corner where a riser meets the lower top, whichever is least — the level
+    /// outline of docs/model.md with its tops tilted. At β = 0 every height and every contact
+    /// quantity is computed by exactly the level formulas.
+    pub fn incline(&self) -> f64 {
+        match *self {
+            Terrain::Eq25 { incline, .. } | Terrain::Steps { incline, .. } => incline,
+            _ => 0.0,
         }
     }
 
@@ -148,13 +171,24 @@ impl Terrain {
         };
         match *self {
             Terrain::Flat => Ok(()),
-            Terrain::Eq25 { amplitude, omega } => {
+            Terrain::Eq25 {
+                amplitude,
+                omega,
+                incline,
+            } => {
                 within("eq. 25 amplitude", amplitude, 0.0, 0.5, "m")?;
-                within("eq. 25 ω", omega, 0.5, 1000.0, "1/m")
+                within("eq. 25 ω", omega, 0.5, 1000.0, "1/m")?;
+                within("incline", incline, -0.5, 0.5, "rad")
             }
-            Terrain::Steps { height, width, .. } => {
+            Terrain::Steps {
+                height,
+                width,
+                incline,
+                ..
+            } => {
                 within("step height", height, 0.0, 1.0, "m")?;
-                within("plateau width", width, 0.001, 10.0, "m")
+                within("plateau width", width, 0.001, 10.0, "m")?;
+                within("incline", incline, -0.5, 0.5, "rad")
             }
             Terrain::Slope { angle } => within("slope", angle, -0.5, 0.5, "rad"),
         }
@@ -218,8 +252,26 @@ impl Terrain {
         match *self {
             Terrain::Flat => 0.0,
             Terrain::Slope { angle } => x * libm::tan(angle),
-            Terrain::Eq25 { amplitude, omega } => amplitude * libm::sin(libm::round(omega * x)),
-            Terrain::Steps { .. } => self.plateau_height(self.plateau_index(x)),
+            Terrain::Eq25 {
+                amplitude,
+                omega,
+                incline,
+            } => {
+                let h = amplitude * libm::sin(libm::round(omega * x));
+                if incline == 0.0 {
+                    h
+                } else {
+                    h + x * libm::tan(incline)
+                }
+            }
+            Terrain::Steps { incline, .. } => {
+                let h = self.plateau_height(self.plateau_index(x));
+                if incline == 0.0 {
+                    h
+                } else {
+                    h + x * libm::tan(incline)
+                }
+            }
         }
     }
 
@@ -252,6 +304,7 @@ impl Terrain {
                     },
                 })
             }
+            (_, ContactGeometry::Outline) if self.incline() != 0.0 => self.inclined_surface(p),
             (_, ContactGeometry::Outline) => self.plateau_surface(p),
         }
     }
@@ -333,6 +386,79 @@ impl Terrain {
         (best.depth > 0.0).then_some(best)
     }
 
+    /// Outline distance for a plateau profile on a base incline β ≠ 0 ([`Terrain::incline`]):
+    /// the nearest of the inclined top, the exposed part of either riser and the corners at
+    /// their feet. The same construction as [`Terrain::plateau_surface`] (which stays the level
+    /// case bit for bit) with each top tilted: depths are measured perpendicular to the inclined
+    /// top, horizontally to a riser, radially to a corner.
+    fn inclined_surface(&self, p: [f64; 2]) -> Option<Surface> {
+        let [x, y] = p;
+        let w = self.plateau_width()?;
+        let beta = self.incline();
+        let tb = libm::tan(beta);
+        let (sb, cb) = libm::sincos(beta);
+        let k = self.plateau_index(x);
+        let h = self.plateau_height(k);
+        // Height of plateau `j`'s (extended) top at abscissa `xs`.
+        let top = |j_height: f64, xs: f64| j_height + xs * tb;
+        let above = top(h, x) - y;
+        if above <= 0.0 {
+            return None;
+        }
+        let mut best = Surface {
+            depth: above * cb,
+            normal: [-sb, cb],
+            face: Face {
+                index: k,
+                kind: FaceKind::Top,
+            },
+        };
+        let kf = k as f64;
+        for (side, xr, j, riser, corner_kind) in [
+            (
+                -1.0,
+                (kf - 0.5) * w,
+                k - 1,
+                FaceKind::LeftRiser,
+                FaceKind::LeftCorner,
+            ),
+            (
+                1.0,
+                (kf + 0.5) * w,
+                k + 1,
+                FaceKind::RightRiser,
+                FaceKind::RightCorner,
+            ),
+        ] {
+            let dx = (side * (xr - x)).max(0.0);
+            if dx >= best.depth {
+                continue;
+            }
+            let hj = self.plateau_height(j);
+            if hj >= h {
+                continue;
+            }
+            // The riser at xr is exposed from the neighbour's top up to this plateau's top.
+            let foot = top(hj, xr);
+            let cand = if y >= foot {
+                Surface {
+                    depth: dx,
+                    normal: [side, 0.0],
+                    face: Face {
+                        index: k,
+                        kind: riser,
+                    },
+                }
+            } else {
+                corner(dx, foot - y, side, k, corner_kind)
+            };
+            if cand.depth < best.depth {
+                best = cand;
+            }
+        }
+        (best.depth > 0.0).then_some(best)
+    }
+
     /// Vertices of the terrain outline between `x0` and `x1` (plateaus and their risers), for
     /// drawing. Appends to `out`.
     pub fn outline(&self, x0: f64, x1: f64, out: &mut Vec<[f64; 2]>) {
@@ -344,12 +470,13 @@ impl Terrain {
             Some(w) => {
                 let k0 = self.plateau_index(x0);
                 let k1 = self.plateau_index(x1);
+                let tb = libm::tan(self.incline());
                 let mut xa = x0;
                 for k in k0..=k1 {
                     let h = self.plateau_height(k);
                     let xb = ((k as f64 + 0.5) * w).min(x1);
-                    out.push([xa, h]);
-                    out.push([xb, h]);
+                    out.push([xa, h + xa * tb]);
+                    out.push([xb, h + xb * tb]);
                     xa = xb;
                 }
             }
@@ -408,11 +535,13 @@ mod tests {
             height: 0.02,
             width: 0.1,
             seed: 7,
+            incline: 0.0,
         };
         let b = Terrain::Steps {
             height: 0.02,
             width: 0.1,
             seed: 8,
+            incline: 0.0,
         };
         let mut differ = false;
         for i in -200..200 {
@@ -440,6 +569,75 @@ mod tests {
             .surface([xr + 1e-4, y], ContactGeometry::Vertical)
             .unwrap();
         assert!(v.depth > 0.004);
+    }
+
+    #[test]
+    fn an_incline_shears_the_plateaus_and_keeps_the_risers() {
+        let level = Terrain::paper();
+        let beta: f64 = 0.08;
+        let tilted = Terrain::Eq25 {
+            amplitude: PAPER_AMPLITUDE,
+            omega: PAPER_OMEGA,
+            incline: beta,
+        };
+        assert_eq!(tilted.incline(), beta);
+        assert_eq!(level.incline(), 0.0);
+        let tb = beta.tan();
+        for i in -300..300 {
+            let x = i as f64 * 0.0071;
+            assert!((tilted.height(x) - level.height(x) - x * tb).abs() < 1e-15);
+        }
+        // A riser keeps its height: both tops are evaluated at the riser's x.
+        let xr = 0.5 / PAPER_OMEGA;
+        let jump_level = level.height(xr + 1e-9) - level.height(xr - 1e-9);
+        let jump_tilted = tilted.height(xr + 1e-9) - tilted.height(xr - 1e-9);
+        assert!((jump_level - jump_tilted).abs() < 1e-9);
+        // On a top, the depth is the perpendicular distance to the inclined line.
+        let x = 8.0 / PAPER_OMEGA; // the middle of plateau 8
+        let d = 0.002;
+        let s = tilted
+            .surface([x, tilted.height(x) - d], ContactGeometry::Outline)
+            .unwrap();
+        assert!((s.depth - d * beta.cos()).abs() < 1e-12, "{s:?}");
+        assert!((s.normal[0] + beta.sin()).abs() < 1e-12 && s.face.kind == FaceKind::Top);
+        // Next to the riser up onto plateau 1, a point below the upper top and above the lower
+        // one presses on the riser horizontally, continuously across it.
+        let y = tilted.height(xr - 1e-6) + 0.004;
+        assert!(tilted
+            .surface([xr - 1e-4, y], ContactGeometry::Outline)
+            .is_none());
+        let r = tilted
+            .surface([xr + 1e-4, y], ContactGeometry::Outline)
+            .unwrap();
+        assert!(
+            (r.depth - 1e-4).abs() < 1e-9 && r.normal == [-1.0, 0.0],
+            "{r:?}"
+        );
+        // Below the lower top's end the nearest point is the corner at the riser's foot.
+        let c = tilted
+            .surface(
+                [xr + 1e-3, tilted.height(xr - 1e-6) - 1e-3],
+                ContactGeometry::Outline,
+            )
+            .unwrap();
+        assert_eq!(c.face.kind, FaceKind::LeftCorner);
+        assert!((c.depth - 2f64.sqrt() * 1e-3).abs() < 1e-6, "{c:?}");
+    }
+
+    #[test]
+    fn a_zero_incline_is_the_level_terrain_bit_for_bit() {
+        let t = Terrain::Steps {
+            height: 0.04,
+            width: 0.05,
+            seed: 3,
+            incline: 0.0,
+        };
+        for i in -500..500 {
+            let p = [i as f64 * 0.00313, (i % 17) as f64 * -0.001];
+            let a = t.surface(p, ContactGeometry::Outline);
+            let b = t.plateau_surface(p);
+            assert_eq!(a, b);
+        }
     }
 
     #[test]

@@ -719,6 +719,7 @@ pub fn ledge(e: f64) -> (Terrain, f64) {
             Terrain::Eq25 {
                 amplitude: a,
                 omega,
+                incline: 0.0,
             },
             0.5 / omega,
         )
@@ -728,6 +729,7 @@ pub fn ledge(e: f64) -> (Terrain, f64) {
             Terrain::Eq25 {
                 amplitude: a,
                 omega,
+                incline: 0.0,
             },
             2.5 / omega,
         )

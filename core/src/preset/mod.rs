@@ -18,7 +18,9 @@ pub use link::{
 pub use registry::{param, param_or_err, Group, Kind, Param, Scale, GROUPS, PARAMS, TERRAIN_KINDS};
 
 use crate::contact::ContactParams;
+use crate::control::extensions::{Approach, ExtensionGains};
 use crate::control::height::{HeightControl, HeightGains};
+use crate::control::swing::SwingGains;
 use crate::control::ControllerParams;
 use crate::error::Error;
 use crate::events::{self, Action, Event};
@@ -46,6 +48,8 @@ pub struct TerrainSpec {
     pub seed: u64,
     /// Slope angle, rad.
     pub slope: f64,
+    /// Base incline under the plateau profiles (eq. 25, random steps), rad; 0 is level.
+    pub incline: f64,
 }
 
 impl TerrainSpec {
@@ -56,11 +60,13 @@ impl TerrainSpec {
             TerrainKind::Eq25 => Terrain::Eq25 {
                 amplitude: self.amplitude,
                 omega: self.omega,
+                incline: self.incline,
             },
             TerrainKind::Steps => Terrain::Steps {
                 height: self.step_height,
                 width: self.step_width,
                 seed: self.seed,
+                incline: self.incline,
             },
             TerrainKind::Slope => Terrain::Slope { angle: self.slope },
         }
@@ -79,6 +85,7 @@ impl Default for TerrainSpec {
             step_width: 0.1,
             seed: 1,
             slope: 0.05,
+            incline: 0.0,
         }
     }
 }
@@ -261,6 +268,52 @@ pub(crate) fn paper() -> Preset {
     }
 }
 
+/// The paper's case walked by the paper's controller with the extensions on (README,
+/// "Extensions"; `core/src/control/extensions.rs`). The values are the best point of the search
+/// of `core/examples/reach_search.rs` (an evolution strategy on the hardest cases of the reach
+/// targets), taken as printed to four decimals: rounding them further moves the first steps
+/// from Table 2 enough to change which of the roughest cases walk. They were checked on the full
+/// grids of `core/examples/reach.rs`. Only the controller differs from `paper`: body, terrain,
+/// ground and the initial state are the paper's. The extensions not listed stay off: each was
+/// measured and did not pay on the grids (README, "What we tried").
+pub(crate) fn robust() -> Preset {
+    let paper = ControllerParams::default();
+    let control = ControllerParams {
+        // Gains the extensions change the best value of: with the landing approach the foot
+        // lands where eq. (7) puts it, so the speed law needs far less gain (the paper's path
+        // lands early and short, which weakens every placement).
+        k_v: 0.0991,
+        h1: 0.1395,
+        h2: 0.0216,
+        swing: SwingGains {
+            kp_joint: [251.2249, 1369.6137],
+            kd_joint: [24.5208, 40.9684],
+            ..paper.swing
+        },
+        ext: ExtensionGains {
+            alpha_min_fraction: 0.1276,
+            step_length: 0.1666,
+            step_speed_exponent: 0.9367,
+            k_i: 0.0916,
+            vault: 0.5815,
+            slope_footholds: 6,
+            approach: Approach {
+                fraction: 0.6491,
+                height: 0.052,
+            },
+            retraction: 0.0876,
+            height_blend: true,
+            height_arc: 0.9118,
+        },
+        ..paper
+    };
+    Preset {
+        base: "robust",
+        control,
+        ..self::paper()
+    }
+}
+
 /// The built-in presets.
 pub static BUILTINS: &[Builtin] = &[
     Builtin {
@@ -357,6 +410,11 @@ pub static BUILTINS: &[Builtin] = &[
             },
             ..paper()
         },
+    },
+    Builtin {
+        name: "robust",
+        doc: "The paper's controller with the extensions on (rough and inclined ground, 0.3-1.3 m/s, any friction).",
+        make: robust,
     },
     Builtin {
         name: "paper-hard-ground",
