@@ -24,7 +24,7 @@ const PINS: &[(&str, &str, &str)] = &[
     ("slow", "faaa70e65b9f1983", "e9071807e6615c51"),
     ("fast", "b040646196ad77c1", "69e8dcfe33815bf9"),
     ("vertical-risers", "e478a894775f9eb4", "b73593d29f9dcc7d"),
-    ("robust", "35ef1efcf9f58bb7", "c75700f464064e9d"),
+    ("robust", "1a3ef63b8aad137e", "07949c676136d357"),
     // The earlier default ground: the paper preset's trajectory before the ground changed.
     ("paper-hard-ground", "9c895d5e5500d955", "491079ac29985523"),
 ];
