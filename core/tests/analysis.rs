@@ -83,3 +83,26 @@ fn the_quick_fixed_point_is_the_analysis_fixed_point_bit_for_bit() {
     let rough = fixed_point(&builtin("paper").unwrap(), &opts).unwrap();
     assert!(rough.fixed_point.is_none() && !rough.periodic);
 }
+
+#[test]
+fn the_analysis_says_when_the_controller_remembers_more_than_the_section() {
+    use biped_core::analysis::stability::{analyse, fixed_point, StabilityOptions};
+    use biped_core::preset::parse_link;
+    let opts = StabilityOptions {
+        basin_steps: 5,
+        basin_resolution_mps: 0.1,
+        return_map_points: 2,
+        ..StabilityOptions::default()
+    };
+    let memory = |r: &biped_core::analysis::stability::StabilityReport| {
+        r.notes
+            .iter()
+            .any(|n| n.contains("integral speed law's sum"))
+    };
+    let robust = parse_link("v=1&preset=robust&terrain=flat").preset;
+    assert!(memory(&analyse(&robust, &opts).unwrap()));
+    let quick = fixed_point(&robust, &opts).unwrap();
+    assert!(quick.fixed_point.is_none());
+    assert!(quick.note.unwrap().contains("integral speed law's sum"));
+    assert!(!memory(&analyse(&builtin("flat").unwrap(), &opts).unwrap()));
+}

@@ -318,6 +318,22 @@ pub fn spread(speeds: &[f64]) -> Option<Spread> {
     })
 }
 
+/// What the extensions make the controller remember across steps beyond the section state
+/// (`Controller::resume_at_msm` starts without it), or `None` for the paper's controller.
+fn step_memory(ext: &crate::control::extensions::ExtensionGains) -> Option<String> {
+    let mut what = Vec::new();
+    if ext.k_i != 0.0 {
+        what.push("the integral speed law's sum");
+    }
+    if ext.slope_frame() {
+        what.push("the footholds of the slope frame");
+    }
+    if ext.step_speed_exponent != 0.0 {
+        what.push("the last MSM speed the step length follows");
+    }
+    (!what.is_empty()).then(|| what.join(", "))
+}
+
 /// Whether a terrain is the same under every step (a fixed point can exist).
 pub fn periodic(t: &Terrain) -> bool {
     t.roughness() == 0.0
@@ -361,6 +377,11 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         notes: Vec::new(),
         evaluations: 0,
     };
+    if let Some(what) = step_memory(&setup.control.ext) {
+        r.notes.push(format!(
+            "the controller carries memory from step to step that the section state does not hold ({what}): the map analysed restarts it at every MSM as a fresh controller has it, so its fixed point and multipliers are not the walk's"
+        ));
+    }
 
     // 1–2: the walk from the initial state: its return map, its spread, Newton's start.
     let mut w = Walker::new(&setup)?;
@@ -631,6 +652,14 @@ pub fn fixed_point(p: &Preset, opts: &StabilityOptions) -> Result<QuickFixedPoin
         q.note = Some(format!(
             "the terrain ({}) differs under every step: no fixed point",
             p.terrain.kind_name()
+        ));
+        return Ok(q);
+    }
+    if let Some(what) = step_memory(&setup.control.ext) {
+        // The section's fixed point would be that of a controller restarted at every MSM, not
+        // the walk's: nothing to mark beside the walk's own return map.
+        q.note = Some(format!(
+            "the controller carries memory from step to step that the section state does not hold ({what}): no fixed point of the walk's map"
         ));
         return Ok(q);
     }
