@@ -137,8 +137,9 @@ for (const backend of BACKENDS) {
       assert.equal(p.total, 4);
       assert.equal(p.done, 4);
       assert.deepEqual(p.notices, []);
-      const s1 = await state(page);
-      assert.ok(s1.time_s > s0.time_s + 0.2, `the walker kept walking: ${s0.time_s} -> ${s1.time_s}`);
+      // The walker walks on beside the workers (the searches may end before a frame has
+      // advanced it by much: wait for it rather than sample once).
+      await until(page, (t) => JSON.parse(window.biped.state()).time_s > t + 0.2, s0.time_s, 'the walker to keep walking');
       const want = cli(['push-recovery', '--preset', FLAT, ...PUSH_ARGS]);
       assert.equal(p.mass_kg, want.mass_kg);
       assert.equal(p.phases.length, 2);
@@ -148,6 +149,9 @@ for (const backend of BACKENDS) {
         }
         assert.equal(p.phases[i].link_forward, want.phases[i].forward.link_survived);
       }
+      // The searches can end before the next frame draws the window (SwiftShader under load).
+      await until(page, () => JSON.parse(window.biped.push_state()).rect != null, null, 'the push test window to be drawn');
+      p = await pushState(page);
       assert.ok(p.rect, 'the chart was drawn');
       const px = await drawnPixels(page, p.rect);
       assert.ok(px.distinct > 8 && px.dominant < 0.99, `the bars show: ${JSON.stringify(px)}`);
