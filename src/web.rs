@@ -34,14 +34,31 @@ impl WebHandle {
         }
     }
 
-    /// Starts the app in `canvas`. Rejects with a readable message when no WebGPU or WebGL2
-    /// adapter can be had.
-    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+    /// Starts the app in `canvas`, on WebGPU when the page found an adapter (`webgpu`), else on
+    /// WebGL2 through eframe's glow renderer (in software rendering wgpu's WebGL2 path costs
+    /// several times more per frame; see [`crate::render`]). Rejects with a readable message when
+    /// neither can be had.
+    pub async fn start(
+        &self,
+        canvas: web_sys::HtmlCanvasElement,
+        webgpu: bool,
+    ) -> Result<(), JsValue> {
         let ctx = self.ctx.clone();
+        let mut options = eframe::WebOptions::default();
+        if webgpu {
+            options.renderer = eframe::Renderer::Wgpu;
+            if let eframe::egui_wgpu::WgpuSetup::CreateNew(c) = &mut options.wgpu_options.wgpu_setup
+            {
+                c.instance_descriptor.backends = eframe::wgpu::Backends::BROWSER_WEBGPU;
+            }
+        } else {
+            options.renderer = eframe::Renderer::Glow;
+            options.webgl_context_option = eframe::WebGlContextOption::WebGl2;
+        }
         self.runner
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                options,
                 Box::new(move |cc| {
                     *ctx.borrow_mut() = Some(cc.egui_ctx.clone());
                     Ok(Box::new(TunerApp::new(cc)))

@@ -127,6 +127,15 @@ function watchReady() {
   requestAnimationFrame(tick);
 }
 
+// WebGPU when the browser gives an adapter, else WebGL2 (the app picks its renderer from this).
+async function hasWebGpuAdapter() {
+  try {
+    return Boolean(navigator.gpu && (await navigator.gpu.requestAdapter()));
+  } catch {
+    return false;
+  }
+}
+
 async function main() {
   const canvas = $('biped-canvas');
   let glue;
@@ -151,7 +160,7 @@ async function main() {
   }
   watchPanics();
   try {
-    await handle.start(canvas);
+    await handle.start(canvas, await hasWebGpuAdapter());
   } catch (e) {
     if (safe(() => handle.has_panicked(), false)) return; // the panic watcher reports it
     const gpu = 'gpu' in navigator ? 'WebGPU API present but no adapter' : 'no WebGPU';

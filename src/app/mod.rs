@@ -8,7 +8,7 @@ pub mod panel;
 pub mod plots;
 pub mod url;
 
-use crate::render::{self, geometry, Layer};
+use crate::render::{self, geometry, Layer, Renderer};
 use biped_core::preset::{builtin, builtin_names, fragment, link, parse_link, Notice, Preset};
 use driver::{Driver, SPEED_RANGE};
 use eframe::egui::{self, Color32, RichText};
@@ -55,7 +55,7 @@ pub struct TunerApp {
     pub toast: Option<(String, f64)>,
     url: url::UrlSync,
     force_entry: bool,
-    render_ok: bool,
+    renderer: Option<Renderer>,
     last_frame: Option<Instant>,
     wall_dt: f64,
     camera_x: f64,
@@ -64,12 +64,9 @@ pub struct TunerApp {
 impl TunerApp {
     /// Creates the app from the page's fragment (or the paper preset).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let (backend, render_ok) = match cc.wgpu_render_state.as_ref() {
-            Some(rs) => {
-                render::install(rs);
-                (backend_name(rs.adapter.get_info().backend), true)
-            }
-            None => ("none".to_string(), false),
+        let (renderer, backend) = match Renderer::install(cc) {
+            Some((r, name)) => (Some(r), name),
+            None => (None, "none".to_string()),
         };
         let frag = url::fragment().unwrap_or_default();
         let (preset, notices) = if frag.is_empty() {
@@ -78,14 +75,14 @@ impl TunerApp {
             let p = parse_link(&frag);
             (p.preset, p.notices)
         };
-        Self::with(preset, notices, backend, render_ok, &frag)
+        Self::with(preset, notices, backend, renderer, &frag)
     }
 
     fn with(
         preset: Preset,
         mut notices: Vec<Notice>,
         backend: String,
-        render_ok: bool,
+        renderer: Option<Renderer>,
         frag: &str,
     ) -> Self {
         let driver = Driver::new(preset).unwrap_or_else(|e| {
@@ -113,7 +110,7 @@ impl TunerApp {
             toast: None,
             url,
             force_entry: false,
-            render_ok,
+            renderer,
             last_frame: None,
             wall_dt: 0.0,
             camera_x,
@@ -399,12 +396,12 @@ impl TunerApp {
         geometry::scene(&mut mesh, &input, half_width);
         let uniforms = mesh.uniforms(size);
         // The sky is the central panel's own fill (software renderers pay per filled pixel).
-        if self.render_ok {
-            render::paint(
+        if let Some(r) = &self.renderer {
+            r.paint(
                 ui,
                 rect,
                 render::Callback {
-                    layer: Layer::Scene,
+                    layer: Layer::SCENE,
                     uniforms,
                     vertices: Arc::new(mesh.vertices),
                 },
@@ -485,12 +482,12 @@ impl TunerApp {
             egui::Stroke::new(1.0, Color32::from_gray(160)),
             egui::StrokeKind::Inside,
         );
-        if self.render_ok {
-            render::paint(
+        if let Some(r) = &self.renderer {
+            r.paint(
                 ui,
                 plot,
                 render::Callback {
-                    layer: Layer::Phase,
+                    layer: Layer::PHASE,
                     uniforms: mesh.uniforms(size),
                     vertices: Arc::new(mesh.vertices),
                 },
@@ -538,20 +535,6 @@ impl TunerApp {
             egui::Align2::RIGHT_CENTER,
             "v_hip\n(m/s)".into(),
         );
-    }
-}
-
-fn backend_name(b: eframe::wgpu::Backend) -> String {
-    match b {
-        eframe::wgpu::Backend::BrowserWebGpu => "webgpu".into(),
-        eframe::wgpu::Backend::Gl => {
-            if cfg!(target_arch = "wasm32") {
-                "webgl2".into()
-            } else {
-                "gl".into()
-            }
-        }
-        other => format!("{other:?}").to_lowercase(),
     }
 }
 
