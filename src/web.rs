@@ -126,14 +126,71 @@ impl WebHandle {
         self.with(|a| a.link()).unwrap_or_default()
     }
 
-    /// The recorded trace in `trace.csv` columns.
-    pub fn csv(&self) -> String {
-        self.with(|a| a.driver.csv()).unwrap_or_default()
+    /// Freezes the recorded trace for reading in chunks: `[handle, rows]` (see `csv_chunk`).
+    pub fn csv_open(&self) -> Vec<f64> {
+        self.with(|a| {
+            let (id, n) = a.csv_open();
+            vec![id as f64, n as f64]
+        })
+        .unwrap_or_default()
+    }
+
+    /// Rows `start .. start + n` of a frozen trace in `trace.csv` columns (row 0 brings the
+    /// header); `None` for an unknown handle.
+    pub fn csv_chunk(&self, id: u32, start: usize, n: usize) -> Option<String> {
+        self.with(|a| a.csv_chunk(id, start, n)).flatten()
+    }
+
+    /// Releases a frozen trace.
+    pub fn csv_close(&self, id: u32) {
+        self.with(|a| a.csv_close(id));
+    }
+
+    /// Starts "Download CSV" (the file is formatted over the next frames).
+    pub fn download_csv(&self) {
+        self.change(|a| a.start_export());
     }
 
     /// Show or hide the live plots.
     pub fn plots(&self, on: bool) {
-        self.change(|a| a.show_plots = on);
+        self.change(|a| a.view.show_plots = on);
+    }
+
+    /// What the last frame drew, as JSON: regions, parameter controls, plots and their ticks.
+    pub fn layout(&self) -> String {
+        self.with(|a| a.report.json().to_string())
+            .unwrap_or_else(|| "{}".into())
+    }
+
+    /// Undo the last edit (the browser's Back); false when there is nothing to undo.
+    pub fn undo(&self) -> bool {
+        self.change(|a| a.undo()).unwrap_or(false)
+    }
+
+    /// Redo an undone edit; false when there is nothing to redo.
+    pub fn redo(&self) -> bool {
+        self.change(|a| a.redo()).unwrap_or(false)
+    }
+
+    /// Show or hide the help overlay.
+    pub fn help(&self, on: bool) {
+        self.change(|a| a.view.help = on);
+    }
+
+    /// Show or hide the keyboard shortcut sheet.
+    pub fn shortcuts(&self, on: bool) {
+        self.change(|a| a.view.shortcuts = on);
+    }
+
+    /// Open or close the parameter drawer (narrow layout) or panel (wide).
+    pub fn params(&self, on: bool) {
+        self.change(|a| {
+            if a.view.narrow {
+                a.view.drawer_open = on;
+            } else {
+                a.view.params_wide = on;
+            }
+        });
     }
 
     /// Did the app panic?

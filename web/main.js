@@ -79,15 +79,57 @@ window.biped = {
   reset: () => call(undefined, (h) => h.reset()),
   /** The share link of what is loaded. */
   link: () => call('', (h) => h.link()),
-  /** The recorded trace in trace.csv columns. */
-  csv: () => call('', (h) => h.csv()),
+  /**
+   * The recorded trace in trace.csv columns, byte for byte (a Promise of a string). Built in
+   * chunks between which the page gets back to its frames: 120 s of trace are ~110 MB.
+   */
+  csv: () => readCsv(),
+  /** Starts "Download CSV" (the file is formatted over the next frames; state().exporting). */
+  downloadCsv: () => call(undefined, (h) => h.download_csv()),
   /** Show (true, the default) or hide (false) the live plots. */
   plots: (on = true) => call(undefined, (h) => h.plots(Boolean(on))),
+  /**
+   * What the last frame drew (parsed): screen, regions (toolbar, status, params, scene, phase,
+   * plots, message …), every parameter's slider and value field, and per plot its frame, axis
+   * ranges and the tick labels drawn. Points (CSS pixels at zoom 1).
+   */
+  layout: () => JSON.parse(call('{}', (h) => h.layout())),
+  /** Undo the last edit (the browser's Back); false when there is nothing to undo. */
+  undo: () => call(false, (h) => h.undo()),
+  /** Redo an undone edit (the browser's Forward); false when there is nothing to redo. */
+  redo: () => call(false, (h) => h.redo()),
+  /** Show (true) or hide (false) the "what am I looking at" overlay. */
+  help: (on = true) => call(undefined, (h) => h.help(Boolean(on))),
+  /** Show (true) or hide (false) the keyboard shortcut sheet. */
+  shortcuts: (on = true) => call(undefined, (h) => h.shortcuts(Boolean(on))),
+  /** Show (true) or hide (false) the parameters (the drawer on narrow screens). */
+  params: (on = true) => call(undefined, (h) => h.params(Boolean(on))),
   /** Did the app panic? */
   panicked: () => (handle ? safe(() => handle.has_panicked(), false) : false),
   /** Why the page could not start or stopped ({kind, title, detail}), or null. */
   failure: () => failure,
 };
+
+const CSV_ROWS_PER_CHUNK = 1000;
+
+// Reads the frozen trace chunk by chunk, yielding to the page between chunks.
+async function readCsv() {
+  if (!handle || !started) return '';
+  const [id, rows] = call([0, 0], (h) => h.csv_open());
+  if (!id) return '';
+  const parts = [];
+  try {
+    for (let start = 0; start === 0 || start < rows; start += CSV_ROWS_PER_CHUNK) {
+      const part = call(undefined, (h) => h.csv_chunk(id, start, CSV_ROWS_PER_CHUNK));
+      if (part === undefined) throw new Error('the app stopped while the CSV was read');
+      parts.push(part);
+      await new Promise((r) => setTimeout(r, 0));
+    }
+  } finally {
+    call(undefined, (h) => h.csv_close(id));
+  }
+  return parts.join('');
+}
 
 function safe(f, fallback) {
   try {
@@ -125,6 +167,34 @@ function watchReady() {
     requestAnimationFrame(tick);
   };
   requestAnimationFrame(tick);
+}
+
+// Chromium's device emulation (DevTools' device mode, Playwright's deviceScaleFactor) reports a
+// canvas' devicePixelContentBoxSize in CSS pixels while devicePixelRatio says 2. eframe sizes the
+// canvas from the former and egui lays out by the latter, so the interface came out twice too big
+// and blurred, with no room left for the scene. A real high-DPI screen (or
+// --force-device-scale-factor=2) reports the two consistently and is left alone; only the
+// inconsistent case gets the backing store it should have. This observer is created after
+// eframe's, so it runs after it on every resize.
+function fixEmulatedPixelRatio(canvas) {
+  if (typeof ResizeObserver !== 'function') return;
+  const ro = new ResizeObserver((entries) => {
+    const e = entries[entries.length - 1];
+    const dpr = window.devicePixelRatio || 1;
+    if (dpr === 1 || !e.devicePixelContentBoxSize || !e.contentBoxSize) return;
+    const css = e.contentBoxSize[0];
+    const dev = e.devicePixelContentBoxSize[0];
+    const consistent = Math.abs(dev.inlineSize - css.inlineSize * dpr) <= 1;
+    const emulated = Math.abs(dev.inlineSize - css.inlineSize) <= 1;
+    if (consistent || !emulated) return;
+    const w = Math.round(css.inlineSize * dpr);
+    const h = Math.round(css.blockSize * dpr);
+    if (canvas.width !== w || canvas.height !== h) {
+      canvas.width = w;
+      canvas.height = h;
+    }
+  });
+  ro.observe(canvas, { box: 'content-box' });
 }
 
 // WebGPU when the browser gives an adapter, else WebGL2 (the app picks its renderer from this).
@@ -183,6 +253,7 @@ async function main() {
   if (safe(() => handle.has_panicked(), false)) return; // the panic watcher reports it
   started = true;
   window.bipedStarted = true;
+  fixEmulatedPixelRatio(canvas);
   watchReady();
 }
 

@@ -2,9 +2,9 @@
 //! recorded trace. No UI here.
 
 use super::history::History;
+use super::recording::Recording;
 use biped_core::preset::Preset;
 use biped_core::sample::Sample;
-use biped_core::trace::{csv_header, csv_row};
 use biped_core::walk::Walker;
 use web_time::Instant;
 
@@ -22,7 +22,7 @@ pub struct Driver {
     /// Plot buffers.
     pub history: History,
     /// Samples since the reset, for the CSV export (bounded by [`RECORD_CAP`]).
-    pub recording: Vec<Sample>,
+    pub recording: Recording,
     /// Running or paused.
     pub playing: bool,
     /// Requested speed, × real time.
@@ -51,7 +51,7 @@ impl Driver {
             preset,
             walker,
             history: History::new(),
-            recording: Vec::with_capacity(4096),
+            recording: Recording::new(RECORD_CAP),
             playing: true,
             speed: 1.0,
             achieved: 0.0,
@@ -64,9 +64,11 @@ impl Driver {
         })
     }
 
-    /// Restarts from the current preset (terrain and initial state included). If the preset is
-    /// invalid the running walk is kept and the reason is stored in `error`.
+    /// Restarts from the current preset (terrain and initial state included). A paused walk stays
+    /// paused (to look at the start); one stopped by a fall or by the link's stop time plays. If
+    /// the preset is invalid the running walk is kept and the reason is stored in `error`.
     pub fn reset(&mut self) {
+        let play = self.playing || self.at_until || self.walker.fallen();
         match self
             .preset
             .validate()
@@ -81,15 +83,16 @@ impl Driver {
                 self.at_until = false;
                 self.error = None;
                 self.debt = 0.0;
-                self.playing = true;
+                self.playing = play;
             }
             Err(e) => self.error = Some(e.to_string()),
         }
     }
 
-    /// Replaces the preset and restarts.
+    /// Replaces the preset and starts it.
     pub fn load(&mut self, preset: Preset) {
         let old = std::mem::replace(&mut self.preset, preset);
+        self.playing = true;
         self.reset();
         if self.error.is_some() {
             self.preset = old;
@@ -134,9 +137,7 @@ impl Driver {
 
     fn record(&mut self, s: &Sample) {
         self.history.push(s, &self.walker);
-        if self.recording.len() < RECORD_CAP {
-            self.recording.push(*s);
-        }
+        self.recording.push(*s);
     }
 
     /// Advances by `wall_dt` of real time at the requested speed, within `budget` seconds of
@@ -182,20 +183,5 @@ impl Driver {
         let sim = done as f64 * tc;
         let inst = if wall_dt > 0.0 { sim / wall_dt } else { 0.0 };
         self.achieved = 0.9 * self.achieved + 0.1 * inst;
-    }
-
-    /// The recorded trace as CSV, in the columns of `biped run`'s trace.csv.
-    pub fn csv(&self) -> String {
-        let mut s = csv_header();
-        s.reserve(self.recording.len() * 900);
-        for r in &self.recording {
-            csv_row(&mut s, r);
-        }
-        s
-    }
-
-    /// The trace was cut at [`RECORD_CAP`].
-    pub fn recording_full(&self) -> bool {
-        self.recording.len() >= RECORD_CAP
     }
 }

@@ -1,30 +1,50 @@
-//! The tuner: one window (a browser canvas or a desktop window) with the walker drawn by wgpu,
-//! the phase plot, the live plots, the parameter panel and the transport controls.
+//! The tuner: one window (a browser canvas or a desktop window) with the walker drawn by our
+//! renderer, the phase plot, the live plots, the parameter panel and the transport controls.
+//!
+//! The frame ([`TunerApp::ui`]) follows the URL, reads the keyboard, advances the walk within
+//! a budget, lays out the window ([`layout`]) and publishes the preset to the URL. Each part of
+//! the window is its own module, with an `impl TunerApp` block of its own: [`toolbar`],
+//! [`status`], [`panel`] (the parameters), [`scene`] (walker and phase plot), [`plots`], [`help`]
+//! (help overlay and shortcut sheet), [`keys`] (the shortcuts). [`report`] is what the page's
+//! JS API and the browser tests read back of what was drawn.
 
-pub mod download;
 pub mod driver;
+pub mod export;
+pub mod help;
 pub mod history;
+pub mod keys;
+pub mod layout;
 pub mod panel;
 pub mod plots;
+pub mod recording;
+pub mod report;
+pub mod scene;
+pub mod slider;
+pub mod status;
+pub mod ticks;
+pub mod toolbar;
 pub mod url;
 
-use crate::render::{self, geometry, Layer, Renderer};
-use biped_core::preset::{builtin, builtin_names, fragment, link, parse_link, Notice, Preset};
-use driver::{Driver, SPEED_RANGE};
-use eframe::egui::{self, Color32, RichText};
-use std::sync::Arc;
+#[cfg(test)]
+mod layout_tests;
+
+use crate::render::Renderer;
+use biped_core::preset::{builtin, fragment, link, parse_link, Notice, PARAMS};
+use driver::Driver;
+use eframe::egui::{self, Color32};
+use std::collections::BTreeMap;
 use web_time::Instant;
 
-/// Colour behind the walker.
-const SKY: Color32 = Color32::from_rgb(235, 242, 250);
+/// The window's background: the clear colour, under every panel and the scene's sky. Nothing
+/// large is filled on top of it (in software rendering each filled pixel of egui's shader costs
+/// far more than the clear; see [`crate::render`]).
+pub const BACKGROUND: Color32 = Color32::from_rgb(240, 244, 249);
 /// Share of a frame the simulation may take (the rest is drawing and layout).
 const SIM_SHARE: f64 = 0.4;
 /// Least and most simulation time per frame, s.
 const SIM_BUDGET_S: (f64, f64) = (0.006, 0.04);
-/// How long a status message stays, s.
-const TOAST_S: f64 = 6.0;
-/// Length of a contact-force arrow per newton, m (0.3 m per kN).
-const FORCE_SCALE_M_PER_N: f64 = 0.3 / 1000.0;
+/// Time per frame a CSV export may take, s.
+const EXPORT_BUDGET_S: f64 = 0.008;
 
 /// Frame-time statistics for the status line and `window.biped.state()`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -43,22 +63,35 @@ pub struct TunerApp {
     pub driver: Driver,
     /// Problems with the last link opened, shown until dismissed.
     pub notices: Vec<Notice>,
+    /// The link as the user gave it, when parts of it were refused (shown with the notices).
+    pub pasted: Option<String>,
     /// Rendering backend ("webgpu", "webgl2", "vulkan", …).
     pub backend: String,
     /// The first frame has been drawn.
     pub ready: bool,
     /// Frame statistics.
     pub stats: FrameStats,
-    /// Show the live plots.
-    pub show_plots: bool,
-    /// A message for the status line (copied link, saved file …) and when it was set.
-    pub toast: Option<(String, f64)>,
+    /// Messages for the status line (copied link, saved file, clamped value …).
+    pub messages: status::Messages,
+    /// What the window shows: plots, drawer, overlays.
+    pub view: layout::View,
+    /// What the last frame drew, for the JS API and the tests.
+    pub report: report::Report,
     url: url::UrlSync,
     force_entry: bool,
     renderer: Option<Renderer>,
     last_frame: Option<Instant>,
     wall_dt: f64,
     camera_x: f64,
+    export: Option<export::CsvExport>,
+    csv_reads: BTreeMap<u32, recording::Snapshot>,
+    next_read: u32,
+    /// A parameter slider has keyboard focus (it takes the arrow keys).
+    slider_focused: bool,
+    /// The time under the pointer in a plot (last frame), s.
+    hover_time: Option<f64>,
+    /// Where the walker's parts are on screen (for the help overlay).
+    scene_points: scene::ScenePoints,
 }
 
 impl TunerApp {
@@ -68,23 +101,22 @@ impl TunerApp {
             Some((r, name)) => (Some(r), name),
             None => (None, "none".to_string()),
         };
-        let frag = url::fragment().unwrap_or_default();
-        let (preset, notices) = if frag.is_empty() {
+        layout::style(&cc.egui_ctx);
+        Self::with(
+            url::UrlSync::new(url::Platform::default()),
+            backend,
+            renderer,
+        )
+    }
+
+    fn with(mut url: url::UrlSync, backend: String, renderer: Option<Renderer>) -> Self {
+        let frag = url.shown().to_string();
+        let (preset, mut notices) = if frag.is_empty() {
             (builtin("paper").expect("built-in preset"), Vec::new())
         } else {
             let p = parse_link(&frag);
             (p.preset, p.notices)
         };
-        Self::with(preset, notices, backend, renderer, &frag)
-    }
-
-    fn with(
-        preset: Preset,
-        mut notices: Vec<Notice>,
-        backend: String,
-        renderer: Option<Renderer>,
-        frag: &str,
-    ) -> Self {
         let driver = Driver::new(preset).unwrap_or_else(|e| {
             notices.push(Notice {
                 key: String::new(),
@@ -92,8 +124,13 @@ impl TunerApp {
             });
             Driver::new(builtin("paper").expect("built-in preset")).expect("paper starts")
         });
-        let mut url = url::UrlSync::new(frag);
-        url.replace(&fragment(&driver.preset));
+        let applied = fragment(&driver.preset);
+        let pasted = (!notices.is_empty()).then(|| frag.clone());
+        if pasted.is_some() {
+            url.applied(&applied);
+        } else {
+            url.replace(&applied);
+        }
         let camera_x = driver
             .walker
             .sim
@@ -103,23 +140,32 @@ impl TunerApp {
         Self {
             driver,
             notices,
+            pasted,
             backend,
             ready: false,
             stats: FrameStats::default(),
-            show_plots: true,
-            toast: None,
+            messages: status::Messages::default(),
+            view: layout::View::default(),
+            report: report::Report::default(),
             url,
             force_entry: false,
             renderer,
             last_frame: None,
             wall_dt: 0.0,
             camera_x,
+            export: None,
+            csv_reads: BTreeMap::new(),
+            next_read: 1,
+            slider_focused: false,
+            hover_time: None,
+            scene_points: scene::ScenePoints::default(),
         }
     }
 
     /// Opens a share link or fragment (from the JS API, or typed into the address bar): the valid
     /// part is applied and started, every rejected part becomes a notice, and a link that cannot
-    /// start keeps the last good parameters. The previous preset stays in the browser history.
+    /// start keeps the last good parameters. The address bar keeps the link as given when parts
+    /// of it were refused (so it can be corrected); otherwise it shows what was applied.
     pub fn open_link(&mut self, text: &str) {
         let parsed = parse_link(text);
         self.notices = parsed.notices;
@@ -130,7 +176,38 @@ impl TunerApp {
                 message: format!("the link's preset cannot start: {e}; kept the previous one"),
             });
         }
-        self.url.replace(&fragment(&self.driver.preset));
+        let applied = fragment(&self.driver.preset);
+        if self.notices.is_empty() {
+            self.pasted = None;
+            self.url.replace(&applied);
+        } else {
+            self.pasted = Some(text.to_string());
+            self.url.applied(&applied);
+        }
+    }
+
+    /// Someone else changed the fragment (back/forward, undo/redo, an edited or pasted URL). A
+    /// change of live parameters only (an undone gain edit) applies to the running walk, as the
+    /// edit itself did; anything else opens the link and restarts.
+    fn follow_url(&mut self) {
+        let Some(frag) = self.url.navigated() else {
+            return;
+        };
+        let parsed = parse_link(&frag);
+        if parsed.notices.is_empty() && parsed.preset.base == self.driver.preset.base {
+            let mut candidate = self.driver.preset.clone();
+            for p in PARAMS.iter().filter(|p| p.live) {
+                let _ = candidate.assign(p, p.get(&parsed.preset));
+            }
+            if fragment(&candidate) == fragment(&parsed.preset) && candidate.validate().is_ok() {
+                self.driver.preset = candidate;
+                self.driver.apply_live();
+                self.notices.clear();
+                self.pasted = None;
+                return;
+            }
+        }
+        self.open_link(&frag);
     }
 
     /// Sets one parameter by key (the JS API); the error names the problem.
@@ -146,9 +223,65 @@ impl TunerApp {
         Ok(())
     }
 
+    /// Undoes the last settled edit (the browser's Back); false when there is none.
+    pub fn undo(&mut self) -> bool {
+        let ok = self.url.undo();
+        if !ok {
+            self.messages.info("nothing to undo");
+        }
+        ok
+    }
+
+    /// Redoes an undone edit (the browser's Forward); false when there is none.
+    pub fn redo(&mut self) -> bool {
+        let ok = self.url.redo();
+        if !ok {
+            self.messages.info("nothing to redo");
+        }
+        ok
+    }
+
     /// The share link of the current preset.
     pub fn link(&self) -> String {
         link(&url::base_url(), &self.driver.preset)
+    }
+
+    /// Starts "Download CSV" (formatted over the next frames; the status line says when done).
+    pub fn start_export(&mut self) {
+        if self.export.is_some() {
+            self.messages.info("a CSV export is already running");
+            return;
+        }
+        match export::CsvExport::start(&self.driver) {
+            Ok(job) => self.export = Some(job),
+            Err(e) => self.messages.warn(format!("could not save the CSV: {e}")),
+        }
+    }
+
+    /// Freezes the recording for `window.biped.csv()`: returns a handle and the number of rows.
+    pub fn csv_open(&mut self) -> (u32, usize) {
+        let id = self.next_read;
+        self.next_read = self.next_read.wrapping_add(1).max(1);
+        let snap = self.driver.recording.snapshot();
+        let n = snap.len();
+        // Keep at most a few readers: a page that never closes its reads cannot pile them up.
+        while self.csv_reads.len() >= 4 {
+            self.csv_reads.pop_first();
+        }
+        self.csv_reads.insert(id, snap);
+        (id, n)
+    }
+
+    /// Rows `start .. start + n` of a frozen recording as CSV (the header comes with row 0).
+    pub fn csv_chunk(&self, id: u32, start: usize, n: usize) -> Option<String> {
+        self.csv_reads
+            .get(&id)
+            .map(|s| export::csv_chunk(s, start, n))
+    }
+
+    /// Releases a frozen recording.
+    pub fn csv_close(&mut self, id: u32) {
+        self.csv_reads.remove(&id);
     }
 
     /// State for `window.biped.state()`, as JSON.
@@ -172,9 +305,15 @@ impl TunerApp {
             "achieved_speed": self.driver.achieved,
             "lagging": self.driver.lagging,
             "edited": self.driver.edited,
+            "pending_reset": self.driver.pending_reset,
             "msm_speed_last": last_msm,
             "preset": fragment(&self.driver.preset),
+            "address_bar": self.url.shown(),
+            "can_undo": self.url.can_undo(),
+            "can_redo": self.url.can_redo(),
             "notices": self.notices.iter().map(|n| serde_json::json!({"key": n.key, "message": n.message})).collect::<Vec<_>>(),
+            "messages": self.messages.recent_json(10),
+            "exporting": self.export.as_ref().map(|e| e.progress()),
             "frame_ms": self.stats.frame_ms,
             "update_ms": self.stats.update_ms,
             "frames": self.stats.frames,
@@ -182,368 +321,6 @@ impl TunerApp {
             "recorded_samples": self.driver.recording.len(),
         })
         .to_string()
-    }
-
-    fn toast(&mut self, ui: &egui::Ui, msg: impl Into<String>) {
-        self.toast = Some((msg.into(), ui.input(|i| i.time)));
-    }
-
-    fn keyboard(&mut self, ui: &egui::Ui) {
-        if ui.ctx().egui_wants_keyboard_input() {
-            return;
-        }
-        let (space, r, right) = ui.input(|i| {
-            (
-                i.key_pressed(egui::Key::Space),
-                i.key_pressed(egui::Key::R),
-                i.key_pressed(egui::Key::ArrowRight),
-            )
-        });
-        if space {
-            self.driver.playing = !self.driver.playing;
-        }
-        if r {
-            self.driver.reset();
-        }
-        if right {
-            self.driver.playing = false;
-            self.driver.step_once();
-        }
-    }
-
-    fn top_bar(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            ui.heading("Compliant biped");
-            ui.separator();
-            let current = self.driver.preset.base;
-            egui::ComboBox::from_id_salt("preset")
-                .selected_text(format!("preset: {current}"))
-                .show_ui(ui, |ui| {
-                    for name in builtin_names() {
-                        let doc = biped_core::preset::BUILTINS
-                            .iter()
-                            .find(|b| b.name == name)
-                            .map(|b| b.doc)
-                            .unwrap_or("");
-                        if ui
-                            .selectable_label(current == name, name)
-                            .on_hover_text(doc)
-                            .clicked()
-                        {
-                            if let Some(p) = builtin(name) {
-                                self.driver.load(p);
-                                self.notices.clear();
-                                self.force_entry = true;
-                            }
-                        }
-                    }
-                });
-            ui.separator();
-            let play = if self.driver.playing { "Pause" } else { "Play" };
-            if ui.button(play).on_hover_text("Space").clicked() {
-                self.driver.playing = !self.driver.playing;
-            }
-            if ui
-                .button("Step")
-                .on_hover_text("→ (one control sample)")
-                .clicked()
-            {
-                self.driver.playing = false;
-                self.driver.step_once();
-            }
-            if ui
-                .button("Reset")
-                .on_hover_text("R: restart with the current parameters")
-                .clicked()
-            {
-                self.driver.reset();
-            }
-            if ui
-                .button("Reset to preset")
-                .on_hover_text("Discard every change and restart the built-in preset")
-                .clicked()
-            {
-                if let Some(p) = builtin(self.driver.preset.base) {
-                    self.driver.load(p);
-                    self.force_entry = true;
-                }
-            }
-            ui.separator();
-            ui.label("speed");
-            ui.add(
-                egui::Slider::new(&mut self.driver.speed, SPEED_RANGE.0..=SPEED_RANGE.1)
-                    .logarithmic(true)
-                    .suffix("×")
-                    .max_decimals(2),
-            );
-            ui.separator();
-            if ui.button("Copy link").clicked() {
-                let l = self.link();
-                ui.ctx().copy_text(l.clone());
-                self.toast(ui, format!("copied {l}"));
-            }
-            if ui.button("Download CSV").clicked() {
-                let msg = download::save_csv(&self.driver);
-                self.toast(ui, msg);
-            }
-            ui.checkbox(&mut self.show_plots, "plots");
-        });
-    }
-
-    fn status_line(&mut self, ui: &mut egui::Ui) {
-        let w = &self.driver.walker;
-        let last_msm = w
-            .metrics
-            .last_msm_speed()
-            .map(|v| format!("{v:.3} m/s"))
-            .unwrap_or_else(|| "—".into());
-        ui.horizontal_wrapped(|ui| {
-            ui.monospace(format!("t = {:7.3} s", w.time()));
-            ui.separator();
-            ui.monospace(format!("steps {}", w.metrics.touchdowns));
-            ui.separator();
-            ui.monospace(format!("MSM speed (last step) {last_msm}"));
-            ui.separator();
-            let sp = if self.driver.playing {
-                format!("{:.2}× real time", self.driver.achieved)
-            } else {
-                "paused".into()
-            };
-            ui.monospace(sp);
-            if self.driver.lagging {
-                ui.colored_label(
-                    Color32::from_rgb(200, 120, 0),
-                    format!(
-                        "cannot keep up with {:.1}×: running slower",
-                        self.driver.speed
-                    ),
-                );
-            }
-            ui.separator();
-            ui.monospace(format!(
-                "{:.1} ms/frame ({:.1} ms update) · {}",
-                self.stats.frame_ms, self.stats.update_ms, self.backend
-            ))
-            .on_hover_text("Mean time between frames, and the part of it the app's own update takes (simulation, geometry, layout).");
-            if self.driver.edited {
-                ui.separator();
-                ui.label(RichText::new("edited during the run").italics())
-                    .on_hover_text("A gain changed while walking: the share link restarts from t = 0 with the current values.");
-            }
-            if self.driver.pending_reset {
-                ui.separator();
-                ui.colored_label(Color32::from_rgb(40, 110, 220), "terrain/body/initial changes apply on reset (R)");
-            }
-            if let Some((msg, _)) = &self.toast {
-                ui.separator();
-                ui.label(msg);
-            }
-        });
-    }
-
-    fn notices_box(&mut self, ui: &mut egui::Ui) {
-        if self.notices.is_empty() && self.driver.error.is_none() {
-            return;
-        }
-        egui::Frame::new()
-            .fill(Color32::from_rgb(255, 243, 205))
-            .inner_margin(6.0)
-            .show(ui, |ui| {
-                ui.strong("Parts of the link were not applied:");
-                for n in &self.notices {
-                    ui.label(format!("• {}", n.message));
-                }
-                if let Some(e) = &self.driver.error {
-                    ui.label(format!("• {e}"));
-                }
-                if ui.button("Dismiss").clicked() {
-                    self.notices.clear();
-                    self.driver.error = None;
-                }
-            });
-    }
-
-    fn scene(&mut self, ui: &mut egui::Ui, rect: egui::Rect) {
-        let w = &self.driver.walker;
-        let sim = &w.sim;
-        let pose = &sim.data.pose;
-        let hip = pose.point(&sim.model.hip);
-        // The camera follows the hip smoothly (time constant 0.15 s, whatever the frame rate).
-        let dt = ui.input(|i| i.unstable_dt).clamp(0.0, 1.0) as f64;
-        self.camera_x += (hip[0] - self.camera_x) * (1.0 - (-dt / 0.15).exp());
-        if (hip[0] - self.camera_x).abs() > 2.0 {
-            self.camera_x = hip[0];
-        }
-        let size = [rect.width(), rect.height()];
-        let view_h = 1.6;
-        let per_point = view_h / size[1].max(1.0) as f64;
-        let center = [self.camera_x, 0.55];
-        let mut mesh = geometry::Mesh::new(center, per_point);
-        let d = &sim.data;
-        let input = geometry::SceneInput {
-            model: &sim.model,
-            terrain: &sim.terrain,
-            pose,
-            forces: [d.contact_st.force, d.contact_sw.force],
-            normals: [d.contact_st.normal, d.contact_sw.normal],
-            normal_forces: [d.contact_st.normal_force, d.contact_sw.normal_force],
-            slipping: [d.contact_st.slipping, d.contact_sw.slipping],
-            mu: sim.contact.mu,
-            plan: Some((w.ctrl.plan(), w.ctrl.params.y_des)),
-            force_scale: FORCE_SCALE_M_PER_N,
-        };
-        let half_width = 0.5 * size[0] as f64 * per_point;
-        geometry::scene(&mut mesh, &input, half_width);
-        let uniforms = mesh.uniforms(size);
-        // The sky is the central panel's own fill (software renderers pay per filled pixel).
-        if let Some(r) = &self.renderer {
-            r.paint(
-                ui,
-                rect,
-                render::Callback {
-                    layer: Layer::SCENE,
-                    uniforms,
-                    vertices: Arc::new(mesh.vertices),
-                },
-            );
-        }
-        let painter = ui.painter_at(rect);
-        painter.text(
-            rect.left_top() + egui::vec2(8.0, 6.0),
-            egui::Align2::LEFT_TOP,
-            format!(
-                "support leg blue · swing leg orange · contact force {} m per kN (green sticking, red slipping) with its friction cone · dashed: swing path of eqs. 14–15",
-                FORCE_SCALE_M_PER_N * 1000.0
-            ),
-            egui::FontId::proportional(12.0),
-            Color32::from_gray(70),
-        );
-        let at_until = self.driver.at_until.then(|| (w.time(), w.trace_hash()));
-        if let biped_core::walk::Status::Fallen { time, reason } = self.driver.walker.status.clone()
-        {
-            let banner = egui::Rect::from_center_size(
-                rect.center_top() + egui::vec2(0.0, 60.0),
-                egui::vec2(rect.width().min(560.0), 76.0),
-            );
-            ui.scope_builder(egui::UiBuilder::new().max_rect(banner), |ui| {
-                egui::Frame::new()
-                    .fill(Color32::from_rgb(255, 225, 225))
-                    .stroke(egui::Stroke::new(1.0, Color32::from_rgb(200, 40, 40)))
-                    .inner_margin(8.0)
-                    .show(ui, |ui| {
-                        ui.label(
-                            RichText::new(format!("Fell at t = {time:.3} s: {reason}")).strong(),
-                        );
-                        if ui.button("Reset").clicked() {
-                            self.driver.reset();
-                        }
-                    });
-            });
-        }
-        if let Some((t, hash)) = at_until {
-            painter.text(
-                rect.center_bottom() - egui::vec2(0.0, 14.0),
-                egui::Align2::CENTER_BOTTOM,
-                format!("stopped at t = {t:.3} s (the link's stop time) · trace hash {hash:016x}"),
-                egui::FontId::monospace(14.0),
-                Color32::from_rgb(30, 30, 30),
-            );
-        }
-    }
-
-    fn phase_plot(&mut self, ui: &mut egui::Ui, rect: egui::Rect) {
-        let trail = self.driver.history.trail.points();
-        let mut x_lo: f64 = -0.3;
-        let mut x_hi: f64 = 0.3;
-        let mut v_lo: f64 = -0.2;
-        let mut v_hi: f64 = 1.5;
-        for p in trail {
-            x_lo = x_lo.min(p[0]);
-            x_hi = x_hi.max(p[0]);
-            v_lo = v_lo.min(p[1]);
-            v_hi = v_hi.max(p[1]);
-        }
-        let bounds = [x_lo, x_hi, v_lo, v_hi];
-        let plot = rect.shrink2(egui::vec2(36.0, 22.0));
-        let size = [plot.width(), plot.height()];
-        let mut mesh = geometry::Mesh::new([0.5 * size[0] as f64, 0.5 * size[1] as f64], 1.0);
-        geometry::phase(
-            &mut mesh,
-            trail,
-            bounds,
-            size,
-            Color32::from_rgb(40, 90, 200),
-        );
-        let painter = ui.painter_at(rect);
-        painter.rect_filled(rect, 0.0, Color32::WHITE);
-        painter.rect_stroke(
-            plot,
-            0.0,
-            egui::Stroke::new(1.0, Color32::from_gray(160)),
-            egui::StrokeKind::Inside,
-        );
-        if let Some(r) = &self.renderer {
-            r.paint(
-                ui,
-                plot,
-                render::Callback {
-                    layer: Layer::PHASE,
-                    uniforms: mesh.uniforms(size),
-                    vertices: Arc::new(mesh.vertices),
-                },
-            );
-        }
-        let font = egui::FontId::proportional(11.0);
-        let grey = Color32::from_gray(60);
-        painter.text(
-            rect.center_top() + egui::vec2(0.0, 3.0),
-            egui::Align2::CENTER_TOP,
-            "phase plane of the hip (Fig. 5), last 3 s",
-            egui::FontId::proportional(12.0),
-            grey,
-        );
-        let label = |pos: egui::Pos2, align: egui::Align2, text: String| {
-            painter.text(pos, align, text, font.clone(), grey);
-        };
-        label(
-            plot.left_bottom() + egui::vec2(0.0, 3.0),
-            egui::Align2::LEFT_TOP,
-            format!("{x_lo:.2}"),
-        );
-        label(
-            plot.right_bottom() + egui::vec2(0.0, 3.0),
-            egui::Align2::RIGHT_TOP,
-            format!("{x_hi:.2}"),
-        );
-        label(
-            plot.center_bottom() + egui::vec2(0.0, 3.0),
-            egui::Align2::CENTER_TOP,
-            "x_hip (m)".into(),
-        );
-        label(
-            plot.left_top() - egui::vec2(3.0, 0.0),
-            egui::Align2::RIGHT_TOP,
-            format!("{v_hi:.1}"),
-        );
-        label(
-            plot.left_bottom() - egui::vec2(3.0, 0.0),
-            egui::Align2::RIGHT_BOTTOM,
-            format!("{v_lo:.1}"),
-        );
-        label(
-            plot.left_center() - egui::vec2(3.0, 0.0),
-            egui::Align2::RIGHT_CENTER,
-            "v_hip\n(m/s)".into(),
-        );
-    }
-}
-
-impl TunerApp {
-    /// Someone else changed the fragment (back/forward, an edited or pasted URL): open it.
-    fn follow_url(&mut self) {
-        if let Some(frag) = self.url.navigated() {
-            self.open_link(&frag);
-        }
     }
 
     /// Advances the walk by the wall time since the last frame, within a bounded share of the
@@ -561,64 +338,23 @@ impl TunerApp {
         self.driver.advance_frame(wall_dt, budget);
     }
 
-    /// The panels: top bar and status, parameters on the left, plots at the bottom, the scene
-    /// and the phase plot in the middle. Panels are not filled: the clear colour is the panel
-    /// colour (see `clear_color`), which saves a whole-window fill per frame, a large share of a
-    /// frame in software rendering.
-    fn layout(&mut self, ui: &mut egui::Ui) -> panel::Changes {
-        let panel = egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT);
-        egui::Panel::top("top").frame(panel).show(ui, |ui| {
-            self.top_bar(ui);
-            self.status_line(ui);
-        });
-        let mut changes = panel::Changes::default();
-        egui::Panel::left("params")
-            .frame(panel)
-            .resizable(true)
-            .default_size(340.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    self.notices_box(ui);
-                    changes = panel::show(ui, &mut self.driver.preset);
-                });
-            });
-        if self.show_plots {
-            egui::Panel::bottom("plots")
-                .frame(panel)
-                .resizable(true)
-                .default_size(420.0)
-                .show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| {
-                        let lim = plots::Limits {
-                            f_clip: self.driver.walker.ctrl.params.height.f_clip,
-                            torque_limit: self.driver.walker.sim.params.torque_limit,
-                        };
-                        plots::show(ui, &self.driver.history, &lim, 110.0);
-                    });
-                });
+    /// Advances a running CSV export by one frame's share.
+    fn export_step(&mut self, ctx: &egui::Context) {
+        if let Some(job) = self.export.as_mut() {
+            if let Some(msg) = job.step(EXPORT_BUDGET_S) {
+                self.export = None;
+                if msg.starts_with("saved") {
+                    self.messages.info(msg);
+                } else {
+                    self.messages.warn(msg);
+                }
+            }
+            ctx.request_repaint();
         }
-        egui::CentralPanel::default()
-            .frame(egui::Frame::central_panel(ui.style()).fill(SKY))
-            .show(ui, |ui| {
-                let full = ui.available_rect_before_wrap();
-                let phase_w = (full.width() * 0.32).clamp(180.0, 380.0).min(full.height());
-                let scene_rect = egui::Rect::from_min_max(
-                    full.min,
-                    egui::pos2(full.max.x - phase_w - 6.0, full.max.y),
-                );
-                let phase_rect = egui::Rect::from_min_size(
-                    egui::pos2(full.max.x - phase_w, full.min.y),
-                    egui::vec2(phase_w, phase_w.min(full.height())),
-                );
-                self.scene(ui, scene_rect);
-                self.phase_plot(ui, phase_rect);
-                ui.allocate_rect(full, egui::Sense::hover());
-            });
-        changes
     }
 
-    /// Applies the panel's edits to the running walk, and says why one was refused.
-    fn apply_changes(&mut self, ui: &egui::Ui, changes: &panel::Changes) {
+    /// Applies the panel's edits to the running walk, and says why one was refused or changed.
+    fn apply_changes(&mut self, changes: &panel::Changes) {
         if changes.live {
             self.driver.apply_live();
         }
@@ -626,7 +362,10 @@ impl TunerApp {
             self.driver.pending_reset = true;
         }
         if let Some(why) = &changes.refused {
-            self.toast(ui, format!("not applied: {why}"));
+            self.messages.warn(format!("not applied: {why}"));
+        }
+        if let Some(what) = &changes.clamped {
+            self.messages.warn(what.clone());
         }
     }
 
@@ -642,23 +381,18 @@ impl TunerApp {
     }
 }
 
-impl eframe::App for TunerApp {
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+impl TunerApp {
+    /// One frame, everything but the platform's part (the tests run it headless).
+    fn frame(&mut self, ui: &mut egui::Ui) {
         let t0 = Instant::now();
-        let _ = &frame; // only the native statistics read it
         let now_s = ui.input(|i| i.time);
-        if self
-            .toast
-            .as_ref()
-            .is_some_and(|(_, t)| now_s - t > TOAST_S)
-        {
-            self.toast = None;
-        }
+        self.messages.tick(now_s);
         self.follow_url();
         self.keyboard(ui);
         self.simulate();
+        self.export_step(ui.ctx());
         let changes = self.layout(ui);
-        self.apply_changes(ui, &changes);
+        self.apply_changes(&changes);
         let frag = fragment(&self.driver.preset);
         self.url.publish(
             &frag,
@@ -667,6 +401,16 @@ impl eframe::App for TunerApp {
             changes.dragging,
         );
         self.update_stats(t0.elapsed().as_secs_f64() * 1000.0);
+        if self.driver.playing || self.messages.active(now_s) || self.export.is_some() {
+            ui.ctx().request_repaint();
+        }
+    }
+}
+
+impl eframe::App for TunerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frame(ui);
+        let _ = &frame; // only the native statistics read it
         #[cfg(not(target_arch = "wasm32"))]
         if std::env::var_os("BIPED_STATS").is_some() && self.stats.frames % 20 == 0 {
             eprintln!(
@@ -678,13 +422,10 @@ impl eframe::App for TunerApp {
                 frame.info().cpu_usage
             );
         }
-        if self.driver.playing {
-            ui.ctx().request_repaint();
-        }
     }
 
-    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        visuals.panel_fill.to_normalized_gamma_f32()
+    fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
+        BACKGROUND.to_normalized_gamma_f32()
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -1,22 +1,40 @@
-//! The live plots (egui_plot), drawn straight from the history buffers; their time axes are
-//! linked so zooming one zooms all.
+//! The plot area: a strip with the views' tabs and the plot switches, then the five live plots
+//! of the time view sharing the area's height, their time axes linked (zoom or pan one, all
+//! follow; the time labels are on the lowest).
+//!
+//! egui_plot does the axes, their labels (with units), and the interaction (pan, zoom,
+//! double-click back to following the data); the tick positions are ours ([`super::ticks`]), so
+//! every axis carries at least two labels at any height and zoom. The lines and the grid are
+//! drawn by our renderer ([`crate::render::traces`]) in each plot's data area: far cheaper in
+//! software rendering than egui's feathered polylines, and the same to look at.
 
-use super::history::History;
-use eframe::egui::{self, Color32};
-use egui_plot::{HLine, Legend, Line, LineStyle, Plot, PlotPoints};
+use super::history::{History, Series, DECIMATE, WINDOW};
+use super::layout::PlotView;
+use super::report::PlotReport;
+use super::ticks::{self, MIN_LABEL_PX, MIN_TIME_LABEL_PX};
+use super::TunerApp;
+use crate::render::{self, geometry::Mesh, traces, Layer};
+use eframe::egui::{self, Color32, FontId, Pos2, Rect, RichText};
+use egui_plot::{AxisHints, GridInput, GridMark, Plot, PlotPoint};
+use std::cell::RefCell;
+use std::sync::Arc;
 
-fn line<'a>(name: &str, pts: &'a [egui_plot::PlotPoint], color: Color32) -> Line<'a> {
-    Line::new(name.to_string(), PlotPoints::Borrowed(pts))
-        .color(color)
-        .width(1.2)
-}
+/// The plots' ids, top to bottom.
+pub const IDS: [&str; 5] = ["torso", "hip", "fy", "fx", "tau"];
+/// Their short names, for the switches.
+const SHORT: [&str; 5] = ["θtor", "y_hip", "F_y", "F_x", "τ"];
+/// Height of the time axis' labels under the lowest plot, points.
+const TIME_AXIS_H: f32 = 18.0;
+/// Least height of one plot, points.
+const MIN_PLOT_H: f32 = 60.0;
+/// Font of tick labels and legends.
+const SMALL: f32 = 11.0;
 
-fn bound(name: &str, y: f64, color: Color32) -> HLine {
-    HLine::new(name.to_string(), y)
-        .color(color)
-        .style(LineStyle::dashed_dense())
-        .width(1.0)
-}
+const BLUE: Color32 = Color32::from_rgb(40, 110, 220);
+const RED: Color32 = Color32::from_rgb(215, 50, 40);
+const GREY: Color32 = Color32::from_gray(120);
+const GRID: Color32 = Color32::from_rgb(218, 224, 232);
+const ZERO: Color32 = Color32::from_rgb(175, 182, 192);
 
 /// Bounds drawn on the plots.
 pub struct Limits {
@@ -26,55 +44,520 @@ pub struct Limits {
     pub torque_limit: f64,
 }
 
-/// Draws the five plots stacked in the available width, each `height` points tall.
-pub fn show(ui: &mut egui::Ui, h: &History, lim: &Limits, height: f32) {
-    let group = egui::Id::unique("time axis");
-    let base = |id: &str, y_label: &str| {
-        Plot::new(id.to_string())
-            .height(height)
-            .link_axis(group, [true, false])
-            .legend(Legend::default().position(egui_plot::Corner::LeftTop))
-            .y_axis_label(y_label.to_string())
-            .allow_scroll(false)
-            .show_background(false)
-            .auto_bounds([true, true])
-    };
-    let blue = Color32::from_rgb(40, 110, 220);
-    let red = Color32::from_rgb(220, 50, 40);
-    let grey = Color32::from_gray(140);
-    base("torso", "θtor (rad)").show(ui, |p| {
-        p.line(line("torso angle", h.torso.points(), blue));
-    });
-    base("hip", "y_hip (m)").show(ui, |p| {
-        p.line(line("hip height", h.y_hip.points(), blue));
-        p.line(line("desired", h.y_des.points(), red).style(LineStyle::dashed_dense()));
-    });
-    base("fy", "F_y (N)").show(ui, |p| {
-        p.line(line("F_y support", h.fy.points(), blue));
-        p.line(line("F_y des (eq. 23)", h.f_des.points(), red));
-        let clip = format!("F_des clip {:.0} / {:.0} N", lim.f_clip[0], lim.f_clip[1]);
-        p.hline(bound(&clip, lim.f_clip[0], grey));
-        p.hline(bound("", lim.f_clip[1], grey));
-    });
-    base("fx", "F_x (N)").show(ui, |p| {
-        p.line(line("F_x support", h.fx.points(), blue));
-        p.line(line("±μ F_y", h.fx_max.points(), red).style(LineStyle::dashed_dense()));
-        p.line(line("", h.fx_min.points(), red).style(LineStyle::dashed_dense()));
-    });
-    let colors = [
+/// How a series is drawn.
+#[derive(Clone, Copy, PartialEq)]
+enum Style {
+    Solid,
+    Thin,
+}
+
+struct Trace<'a> {
+    name: &'static str,
+    pts: std::borrow::Cow<'a, [PlotPoint]>,
+    color: Color32,
+    style: Style,
+}
+
+struct Rule {
+    name: String,
+    y: f64,
+}
+
+struct Def<'a> {
+    id: &'static str,
+    y_label: &'static str,
+    unit: &'static str,
+    /// The least value span an auto-scaled axis shows (a flat line is not blown up).
+    min_span: f64,
+    traces: Vec<Trace<'a>>,
+    rules: Vec<Rule>,
+}
+
+fn solid<'a>(name: &'static str, s: &'a Series, color: Color32) -> Trace<'a> {
+    Trace {
+        name,
+        pts: std::borrow::Cow::Borrowed(s.points()),
+        color,
+        style: Style::Solid,
+    }
+}
+
+/// A series that mostly holds still (a set point), cut to the samples where it changes.
+fn steps<'a>(name: &'static str, s: &'a Series, color: Color32) -> Trace<'a> {
+    let pts = s.points();
+    let mut out: Vec<PlotPoint> = Vec::new();
+    for (i, p) in pts.iter().enumerate() {
+        let changes = i == 0
+            || i + 1 == pts.len()
+            || pts[i - 1].y != p.y
+            || pts.get(i + 1).is_some_and(|n| n.y != p.y);
+        if changes {
+            out.push(*p);
+        }
+    }
+    Trace {
+        name,
+        pts: std::borrow::Cow::Owned(out),
+        color,
+        style: Style::Thin,
+    }
+}
+
+fn defs<'a>(h: &'a History, lim: &Limits) -> [Def<'a>; 5] {
+    let tau_colors = [
         Color32::from_rgb(40, 110, 220),
         Color32::from_rgb(20, 160, 90),
         Color32::from_rgb(230, 120, 20),
         Color32::from_rgb(160, 60, 180),
     ];
-    let names = ["hip R", "knee R", "hip L", "knee L"];
-    base("tau", "τ (N·m)")
-        .x_axis_label("time (s)")
-        .show(ui, |p| {
-            for i in 0..4 {
-                p.line(line(names[i], h.tau[i].points(), colors[i]));
+    let tau_names = ["hip R", "knee R", "hip L", "knee L"];
+    [
+        Def {
+            id: IDS[0],
+            y_label: "θtor (rad)",
+            unit: "rad",
+            min_span: 0.002,
+            traces: vec![solid("torso angle", &h.torso, BLUE)],
+            rules: vec![],
+        },
+        Def {
+            id: IDS[1],
+            y_label: "y_hip (m)",
+            unit: "m",
+            min_span: 0.01,
+            traces: vec![
+                solid("hip height", &h.y_hip, BLUE),
+                steps("desired", &h.y_des, RED),
+            ],
+            rules: vec![],
+        },
+        Def {
+            id: IDS[2],
+            y_label: "F_y (N)",
+            unit: "N",
+            min_span: 100.0,
+            traces: vec![
+                solid("F_y support", &h.fy, BLUE),
+                solid("F_des (eq. 23)", &h.f_des, RED),
+            ],
+            rules: vec![
+                Rule {
+                    name: format!("F_des clip {:.0} / {:.0} N", lim.f_clip[0], lim.f_clip[1]),
+                    y: lim.f_clip[0],
+                },
+                Rule {
+                    name: String::new(),
+                    y: lim.f_clip[1],
+                },
+            ],
+        },
+        Def {
+            id: IDS[3],
+            y_label: "F_x (N)",
+            unit: "N",
+            min_span: 100.0,
+            traces: vec![
+                solid("F_x support", &h.fx, BLUE),
+                Trace {
+                    style: Style::Thin,
+                    ..solid("±μ F_y", &h.fx_max, RED)
+                },
+                Trace {
+                    style: Style::Thin,
+                    ..solid("", &h.fx_min, RED)
+                },
+            ],
+            rules: vec![],
+        },
+        Def {
+            id: IDS[4],
+            y_label: "τ (N·m)",
+            unit: "N·m",
+            min_span: 10.0,
+            traces: (0..4)
+                .map(|i| solid(tau_names[i], &h.tau[i], tau_colors[i]))
+                .collect(),
+            rules: vec![
+                Rule {
+                    name: "±τ_max".into(),
+                    y: lim.torque_limit,
+                },
+                Rule {
+                    name: String::new(),
+                    y: -lim.torque_limit,
+                },
+            ],
+        },
+    ]
+}
+
+/// egui_plot's grid input gives value per point times the grid spacing (8 points by default).
+const GRID_SPACING_MIN: f64 = 8.0;
+
+/// Tick marks for an axis, from egui_plot's grid input: our 1-2-5 steps.
+fn marks(input: &GridInput, min_px: f64) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    let per_px = input.base_step_size / GRID_SPACING_MIN;
+    if !(per_px > 0.0 && per_px.is_finite()) {
+        return Vec::new();
+    }
+    let px = (hi - lo) / per_px;
+    let step = ticks::step_for(lo, hi, px, min_px);
+    ticks::marks(lo, hi, step)
+        .map(|value| GridMark {
+            value,
+            step_size: step,
+        })
+        .collect()
+}
+
+/// Where one plot goes.
+#[derive(Clone, Copy)]
+struct Slot {
+    index: usize,
+    height: f32,
+    last: bool,
+    follow: [f64; 2],
+    group: egui::Id,
+}
+
+/// The shown time range when following the data: the last window, or its first length.
+fn follow_range(h: &History, control_dt: f64) -> [f64; 2] {
+    let len = WINDOW as f64 * DECIMATE as f64 * control_dt;
+    let last = h.torso.points().last().map_or(0.0, |p| p.x);
+    if last <= len {
+        [0.0, len]
+    } else {
+        [last - len, last]
+    }
+}
+
+impl TunerApp {
+    /// The plot area (inside its resizable panel).
+    pub(super) fn plot_area(&mut self, ui: &mut egui::Ui) {
+        let width = ui.available_width();
+        ui.set_max_width(width);
+        ui.horizontal_wrapped(|ui| {
+            for v in PlotView::ALL {
+                ui.selectable_value(
+                    &mut self.view.plot_view,
+                    *v,
+                    RichText::new(v.title()).strong(),
+                );
             }
-            p.hline(bound("±τ_max", lim.torque_limit, grey));
-            p.hline(bound("", -lim.torque_limit, grey));
+            ui.separator();
+            for (i, name) in SHORT.iter().enumerate() {
+                ui.toggle_value(&mut self.view.plots_on[i], *name)
+                    .on_hover_text("Show or hide this plot (the others take its room)");
+            }
+            ui.separator();
+            if !self.view.narrow {
+                ui.label(
+                    RichText::new("drag: pan · Ctrl+wheel: zoom · double-click: follow")
+                        .small()
+                        .weak(),
+                );
+            }
         });
+        match self.view.plot_view {
+            PlotView::Time => self.time_plots(ui),
+        }
+    }
+
+    fn time_plots(&mut self, ui: &mut egui::Ui) {
+        let lim = Limits {
+            f_clip: self.driver.walker.ctrl.params.height.f_clip,
+            torque_limit: self.driver.walker.sim.params.torque_limit,
+        };
+        let dt = self.driver.walker.setup.control.control_dt;
+        let follow = follow_range(&self.driver.history, dt);
+        let shown: Vec<usize> = (0..IDS.len()).filter(|&i| self.view.plots_on[i]).collect();
+        if shown.is_empty() {
+            ui.label("All plots are switched off: switch one on above.");
+            return;
+        }
+        let gap = ui.spacing().item_spacing.y;
+        let n = shown.len() as f32;
+        let each = (ui.available_height() - TIME_AXIS_H - gap * (n - 1.0)) / n;
+        if each >= MIN_PLOT_H {
+            self.stack(ui, &shown, each, follow, &lim);
+        } else {
+            // A window too short for every plot: they keep a readable height and scroll, with
+            // the scroll bar always in view.
+            egui::ScrollArea::vertical()
+                .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
+                .auto_shrink([false, false])
+                .show(ui, |ui| self.stack(ui, &shown, MIN_PLOT_H, follow, &lim));
+        }
+    }
+
+    fn stack(
+        &mut self,
+        ui: &mut egui::Ui,
+        shown: &[usize],
+        each: f32,
+        follow: [f64; 2],
+        lim: &Limits,
+    ) {
+        let defs = defs(&self.driver.history, lim);
+        let group = egui::Id::unique("time axis");
+        let mut hover_t = None;
+        for (k, &index) in shown.iter().enumerate() {
+            let last = k + 1 == shown.len();
+            let slot = Slot {
+                index,
+                height: each + if last { TIME_AXIS_H } else { 0.0 },
+                last,
+                follow,
+                group,
+            };
+            let (report, hovered) = self.one_plot(ui, &defs[index], &slot);
+            hover_t = hover_t.or(hovered);
+            self.report.plots.push(report);
+        }
+        self.hover_time = hover_t;
+    }
+
+    fn one_plot(&self, ui: &mut egui::Ui, def: &Def<'_>, slot: &Slot) -> (PlotReport, Option<f64>) {
+        let Slot {
+            index,
+            height,
+            last,
+            follow,
+            group,
+        } = *slot;
+        // The auto-scaled value range: every series and rule, rounded out to whole ticks.
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for t in &def.traces {
+            for p in t.pts.iter() {
+                if p.y.is_finite() {
+                    lo = lo.min(p.y);
+                    hi = hi.max(p.y);
+                }
+            }
+        }
+        for r in &def.rules {
+            lo = lo.min(r.y);
+            hi = hi.max(r.y);
+        }
+        let data_h = (height - if last { TIME_AXIS_H } else { 0.0 }).max(10.0) as f64;
+        let (lo, hi) = ticks::auto_range(lo, hi, def.min_span, data_h);
+        let y_labels = RefCell::new(Vec::new());
+        let x_labels = RefCell::new(Vec::new());
+        let font = FontId::proportional(SMALL);
+        let y_axis = AxisHints::new_y()
+            .label(def.y_label)
+            .tick_label_font(font.clone())
+            .label_spacing(1.0..=2.0)
+            .min_thickness(40.0)
+            .formatter(|m, _| {
+                let s = ticks::label(m.value, m.step_size);
+                y_labels.borrow_mut().push(s.clone());
+                s
+            });
+        let x_axes = if last {
+            vec![AxisHints::new_x()
+                .label("time (s)")
+                .tick_label_font(font.clone())
+                .label_spacing(1.0..=2.0)
+                .formatter(|m, _| {
+                    let s = ticks::label(m.value, m.step_size);
+                    x_labels.borrow_mut().push(s.clone());
+                    s
+                })]
+        } else {
+            Vec::new()
+        };
+        let resp = Plot::new(def.id)
+            .height(height)
+            .width(ui.available_width())
+            .link_axis(group, [true, false])
+            .show_grid(false)
+            .show_background(false)
+            .show_crosshair(false)
+            .show_x(false)
+            .show_y(false)
+            .allow_scroll(false)
+            .allow_zoom(true)
+            .allow_drag(true)
+            .set_margin_fraction(egui::Vec2::ZERO)
+            .include_x(follow[0])
+            .include_x(follow[1])
+            .include_y(lo)
+            .include_y(hi)
+            .auto_bounds([true, true])
+            .custom_y_axes(vec![y_axis])
+            .custom_x_axes(x_axes)
+            .x_grid_spacer(|input| marks(&input, MIN_TIME_LABEL_PX))
+            .y_grid_spacer(|input| marks(&input, MIN_LABEL_PX))
+            .show(ui, |p| p.auto_bounds());
+        let t = resp.transform;
+        let frame = *t.frame();
+        let b = t.bounds();
+        let view = traces::View {
+            x: [b.min()[0], b.max()[0]],
+            y: [b.min()[1], b.max()[1]],
+            size: [frame.width() as f64, frame.height() as f64],
+        };
+        self.draw_lines(ui, def, index, frame, &view);
+        self.legend(ui, def, frame);
+        let hovered = resp
+            .response
+            .hover_pos()
+            .filter(|p| frame.contains(*p))
+            .map(|p| t.value_from_position(p).x);
+        if let (Some(ht), true) = (self.hover_time, hovered.is_some()) {
+            self.readout(ui, def, frame, &view, ht);
+        }
+        let report = PlotReport {
+            id: def.id,
+            y_label: def.y_label.to_string(),
+            frame,
+            rect: resp.response.rect,
+            x_range: view.x,
+            y_range: view.y,
+            y_ticks: y_labels.into_inner(),
+            x_ticks: x_labels.into_inner(),
+            auto_y: resp.inner.y,
+        };
+        (report, hovered)
+    }
+
+    /// Grid, rules and series of one plot, through our renderer.
+    fn draw_lines(
+        &self,
+        ui: &egui::Ui,
+        def: &Def<'_>,
+        index: usize,
+        frame: Rect,
+        view: &traces::View,
+    ) {
+        let Some(renderer) = &self.renderer else {
+            return;
+        };
+        let size = [frame.width(), frame.height()];
+        let mut mesh = Mesh::new([0.5 * size[0] as f64, 0.5 * size[1] as f64], 1.0);
+        let ystep = ticks::step_for(view.y[0], view.y[1], view.size[1], MIN_LABEL_PX);
+        for y in ticks::marks(view.y[0], view.y[1], ystep) {
+            let c = if y == 0.0 { ZERO } else { GRID };
+            traces::hline(&mut mesh, view, y, 1.0, None, c);
+        }
+        let xstep = ticks::step_for(view.x[0], view.x[1], view.size[0], MIN_TIME_LABEL_PX);
+        for x in ticks::marks(view.x[0], view.x[1], xstep) {
+            traces::vline(&mut mesh, view, x, 1.0, GRID);
+        }
+        for r in &def.rules {
+            traces::hline(&mut mesh, view, r.y, 1.0, Some((6.0, 4.0)), GREY);
+        }
+        for tr in &def.traces {
+            let w = if tr.style == Style::Thin { 1.0 } else { 1.5 };
+            traces::trace(&mut mesh, &tr.pts, |p| [p.x, p.y], view, w, tr.color);
+        }
+        if let Some(ht) = self.hover_time {
+            traces::vline(&mut mesh, view, ht, 1.0, Color32::from_gray(90));
+        }
+        renderer.paint(
+            ui,
+            frame,
+            render::Callback {
+                layer: Layer::plot(index),
+                uniforms: mesh.uniforms(size),
+                vertices: Arc::new(mesh.vertices),
+            },
+        );
+    }
+
+    /// The plot's legend: one line at the top of its data area.
+    fn legend(&self, ui: &egui::Ui, def: &Def<'_>, frame: Rect) {
+        let painter = ui.painter_at(frame);
+        let font = FontId::proportional(SMALL);
+        let mut items: Vec<(String, Color32, bool)> = def
+            .traces
+            .iter()
+            .filter(|t| !t.name.is_empty())
+            .map(|t| (t.name.to_string(), t.color, false))
+            .collect();
+        items.extend(
+            def.rules
+                .iter()
+                .filter(|r| !r.name.is_empty())
+                .map(|r| (r.name.clone(), GREY, true)),
+        );
+        let galleys: Vec<_> = items
+            .iter()
+            .map(|(n, _, _)| {
+                painter.layout_no_wrap(n.clone(), font.clone(), ui.visuals().text_color())
+            })
+            .collect();
+        let width: f32 = galleys.iter().map(|g| g.size().x + 22.0).sum::<f32>() + 4.0;
+        let h = SMALL + 5.0;
+        let box_ = Rect::from_min_size(
+            frame.left_top() + egui::vec2(4.0, 2.0),
+            egui::vec2(width, h),
+        );
+        painter.rect_filled(
+            box_,
+            3.0,
+            Color32::from_rgba_unmultiplied(240, 244, 249, 215),
+        );
+        let mut x = box_.left() + 4.0;
+        let y = box_.center().y;
+        for ((_, color, dashed), g) in items.iter().zip(galleys) {
+            let stroke = egui::Stroke::new(2.0, *color);
+            if *dashed {
+                painter.line_segment([Pos2::new(x, y), Pos2::new(x + 5.0, y)], stroke);
+                painter.line_segment([Pos2::new(x + 9.0, y), Pos2::new(x + 14.0, y)], stroke);
+            } else {
+                painter.line_segment([Pos2::new(x, y), Pos2::new(x + 14.0, y)], stroke);
+            }
+            x += 18.0;
+            let gw = g.size().x;
+            painter.galley(
+                Pos2::new(x, y - 0.5 * g.size().y),
+                g,
+                ui.visuals().text_color(),
+            );
+            x += gw + 4.0;
+        }
+    }
+
+    /// The values at the hovered time: a small box in the plot under the pointer, a line in
+    /// the others.
+    fn readout(&self, ui: &egui::Ui, def: &Def<'_>, frame: Rect, view: &traces::View, t: f64) {
+        let mut lines = vec![format!("t = {t:.3} s")];
+        for tr in def.traces.iter().filter(|t| !t.name.is_empty()) {
+            let pts = &tr.pts;
+            let i = pts.partition_point(|p| p.x < t);
+            let near = [i.checked_sub(1), Some(i)]
+                .into_iter()
+                .flatten()
+                .filter_map(|j| pts.get(j))
+                .min_by(|a, b| (a.x - t).abs().total_cmp(&(b.x - t).abs()));
+            if let Some(p) = near {
+                lines.push(format!("{}: {:.5} {}", tr.name, p.y, def.unit));
+            }
+        }
+        let painter = ui.painter_at(frame);
+        let g = painter.layout_no_wrap(
+            lines.join("\n"),
+            FontId::monospace(SMALL),
+            ui.visuals().text_color(),
+        );
+        let px = frame.left() + ((t - view.x[0]) / (view.x[1] - view.x[0]) * view.size[0]) as f32;
+        let size = g.size() + egui::vec2(8.0, 6.0);
+        let x = if px + 8.0 + size.x < frame.right() {
+            px + 8.0
+        } else {
+            px - 8.0 - size.x
+        };
+        let r = Rect::from_min_size(Pos2::new(x, frame.top() + 2.0), size);
+        painter.rect_filled(r, 3.0, Color32::from_rgba_unmultiplied(255, 255, 255, 230));
+        painter.rect_stroke(
+            r,
+            3.0,
+            egui::Stroke::new(1.0, Color32::from_gray(170)),
+            egui::StrokeKind::Inside,
+        );
+        painter.galley(r.min + egui::vec2(4.0, 3.0), g, ui.visuals().text_color());
+    }
 }

@@ -68,6 +68,18 @@ impl Mesh {
         self.v(b2, cb);
     }
 
+    /// An axis-aligned rectangle from `a` to `b` (any two opposite corners).
+    pub fn rect(&mut self, a: [f64; 2], b: [f64; 2], color: Color32) {
+        let k = rgba(color);
+        let (c, d) = ([a[0], b[1]], [b[0], a[1]]);
+        self.v(a, k);
+        self.v(c, k);
+        self.v(b, k);
+        self.v(a, k);
+        self.v(b, k);
+        self.v(d, k);
+    }
+
     /// A segment `width` screen points wide.
     pub fn line(&mut self, a: [f64; 2], b: [f64; 2], width: f64, color: Color32) {
         let k = rgba(color);

@@ -111,7 +111,11 @@ impl Resources {
             let scale = gl.get_uniform_location(program, "u_scale");
             let offset = gl.get_uniform_location(program, "u_offset");
             gl.uniform_2_f32(scale.as_ref(), cb.uniforms.scale[0], cb.uniforms.scale[1]);
-            gl.uniform_2_f32(offset.as_ref(), cb.uniforms.offset[0], cb.uniforms.offset[1]);
+            gl.uniform_2_f32(
+                offset.as_ref(),
+                cb.uniforms.offset[0],
+                cb.uniforms.offset[1],
+            );
             gl.bind_vertex_array(Some(l.vao));
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(l.vbo));
             if bytes.len() > l.capacity {

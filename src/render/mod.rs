@@ -17,6 +17,7 @@
 pub mod geometry;
 #[cfg(target_arch = "wasm32")]
 pub mod gl_backend;
+pub mod traces;
 pub mod wgpu_backend;
 
 use eframe::egui;
@@ -121,9 +122,11 @@ impl Renderer {
                 let res = res.clone();
                 ui.painter().add(egui::PaintCallback {
                     rect,
-                    callback: Arc::new(eframe::egui_glow::CallbackFn::new(move |_info, painter| {
-                        res.lock().paint(painter.gl(), &cb);
-                    })),
+                    callback: Arc::new(eframe::egui_glow::CallbackFn::new(
+                        move |_info, painter| {
+                            res.lock().paint(painter.gl(), &cb);
+                        },
+                    )),
                 });
             }
         }

@@ -1,0 +1,222 @@
+//! "Download CSV": the recorded trace in the columns of `biped run`'s `trace.csv`, byte for
+//! byte, formatted over as many frames as it takes (at 120 s the file is ~110 MB, far more than
+//! one frame can build without freezing the page). The export works on a snapshot of the
+//! recording, so the walk goes on (or restarts) meanwhile. In the browser the chunks become the
+//! parts of a `Blob` that is then downloaded; natively they are written to a file in the working
+//! directory as they come.
+
+use super::driver::{Driver, RECORD_CAP};
+use super::recording::Snapshot;
+use biped_core::trace::{csv_header, csv_row};
+use web_time::Instant;
+
+/// Rows formatted between two looks at the clock.
+const ROWS_PER_CHECK: usize = 250;
+
+/// The CSV text of `n` rows from `start` of `snap` (with the header line when `start` is 0).
+pub fn csv_chunk(snap: &Snapshot, start: usize, n: usize) -> String {
+    let mut s = if start == 0 {
+        csv_header()
+    } else {
+        String::new()
+    };
+    s.reserve(n.min(snap.len()) * 900);
+    for r in snap.range(start, n) {
+        csv_row(&mut s, r);
+    }
+    s
+}
+
+/// An export in progress.
+pub struct CsvExport {
+    snap: Snapshot,
+    next: usize,
+    header: bool,
+    buf: String,
+    name: String,
+    note: String,
+    sink: Sink,
+}
+
+impl CsvExport {
+    /// Starts exporting what `d` recorded so far (natively into the working directory).
+    pub fn start(d: &Driver) -> Result<Self, String> {
+        Self::start_in(d, None)
+    }
+
+    /// As [`Self::start`], natively into `dir` (ignored in the browser).
+    pub fn start_in(d: &Driver, dir: Option<&std::path::Path>) -> Result<Self, String> {
+        let name = format!("trace-{}-{:016x}.csv", d.preset.base, d.walker.trace_hash());
+        let note = if d.recording.full() {
+            format!(
+                " (first {} s only)",
+                RECORD_CAP as f64 * d.walker.setup.control.control_dt
+            )
+        } else {
+            String::new()
+        };
+        let sink = Sink::open(dir, &name)?;
+        Ok(Self {
+            snap: d.recording.snapshot(),
+            next: 0,
+            header: false,
+            buf: String::new(),
+            name,
+            note,
+            sink,
+        })
+    }
+
+    /// Share of the rows done, 0 … 1.
+    pub fn progress(&self) -> f64 {
+        if self.snap.is_empty() {
+            1.0
+        } else {
+            self.next as f64 / self.snap.len() as f64
+        }
+    }
+
+    /// Formats rows for about `budget` seconds. Returns the closing message (where the file went,
+    /// or why it could not be saved) once done.
+    pub fn step(&mut self, budget: f64) -> Option<String> {
+        let t0 = Instant::now();
+        loop {
+            if !self.header {
+                self.buf.push_str(&csv_header());
+                self.header = true;
+            }
+            let end = (self.next + ROWS_PER_CHECK).min(self.snap.len());
+            for r in self.snap.range(self.next, end - self.next) {
+                csv_row(&mut self.buf, r);
+            }
+            self.next = end;
+            let done = self.next >= self.snap.len();
+            if self.buf.len() > 1 << 20 || done {
+                if let Err(e) = self.sink.write(&self.buf) {
+                    return Some(format!("could not save the CSV: {e}"));
+                }
+                self.buf.clear();
+            }
+            if done {
+                return Some(match self.sink.finish(&self.name) {
+                    Ok(where_) => format!("saved {where_}{}", self.note),
+                    Err(e) => format!("could not save the CSV: {e}"),
+                });
+            }
+            if t0.elapsed().as_secs_f64() > budget {
+                return None;
+            }
+        }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+struct Sink {
+    file: std::io::BufWriter<std::fs::File>,
+    path: std::path::PathBuf,
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Sink {
+    fn open(dir: Option<&std::path::Path>, name: &str) -> Result<Self, String> {
+        let dir = match dir {
+            Some(d) => d.to_path_buf(),
+            None => std::env::current_dir().map_err(|e| e.to_string())?,
+        };
+        let path = dir.join(name);
+        let file = std::fs::File::create(&path).map_err(|e| e.to_string())?;
+        Ok(Self {
+            file: std::io::BufWriter::new(file),
+            path,
+        })
+    }
+
+    fn write(&mut self, s: &str) -> Result<(), String> {
+        use std::io::Write;
+        self.file.write_all(s.as_bytes()).map_err(|e| e.to_string())
+    }
+
+    fn finish(&mut self, _name: &str) -> Result<String, String> {
+        use std::io::Write;
+        self.file.flush().map_err(|e| e.to_string())?;
+        Ok(self.path.display().to_string())
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+struct Sink {
+    parts: js_sys::Array,
+}
+
+#[cfg(target_arch = "wasm32")]
+impl Sink {
+    fn open(_dir: Option<&std::path::Path>, _name: &str) -> Result<Self, String> {
+        Ok(Self {
+            parts: js_sys::Array::new(),
+        })
+    }
+
+    fn write(&mut self, s: &str) -> Result<(), String> {
+        self.parts.push(&wasm_bindgen::JsValue::from_str(s));
+        Ok(())
+    }
+
+    fn finish(&mut self, name: &str) -> Result<String, String> {
+        use wasm_bindgen::JsCast;
+        let err = |e: wasm_bindgen::JsValue| format!("{e:?}");
+        let window = web_sys::window().ok_or("no window")?;
+        let document = window.document().ok_or("no document")?;
+        let opts = web_sys::BlobPropertyBag::new();
+        opts.set_type("text/csv");
+        let blob =
+            web_sys::Blob::new_with_str_sequence_and_options(&self.parts, &opts).map_err(err)?;
+        let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
+        let a: web_sys::HtmlAnchorElement = document
+            .create_element("a")
+            .map_err(err)?
+            .dyn_into()
+            .map_err(|_| "not an anchor".to_string())?;
+        a.set_href(&url);
+        a.set_download(name);
+        a.click();
+        let _ = web_sys::Url::revoke_object_url(&url);
+        Ok(name.to_string())
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    /// The chunked export writes exactly what one pass would, whatever the budget.
+    #[test]
+    fn chunked_export_equals_the_whole_trace() {
+        let mut d = Driver::new(biped_core::preset::builtin("paper").unwrap()).unwrap();
+        for _ in 0..1200 {
+            d.step_once();
+        }
+        let whole = csv_chunk(&d.recording.snapshot(), 0, usize::MAX / 2);
+        assert!(whole.lines().count() == 1201, "header + 1200 rows");
+        let dir = std::env::temp_dir().join(format!("biped-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut job = CsvExport::start_in(&d, Some(&dir)).unwrap();
+        // The walk goes on and restarts meanwhile: the export keeps its snapshot.
+        d.reset();
+        let mut steps = 0;
+        let msg = loop {
+            steps += 1;
+            if let Some(m) = job.step(0.0) {
+                break m;
+            }
+        };
+        assert!(steps > 2, "done in {steps} steps: not chunked");
+        assert!(msg.starts_with("saved "), "{msg}");
+        let path = msg.trim_start_matches("saved ");
+        let got = std::fs::read_to_string(path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(
+            got == whole,
+            "the chunked file differs from the whole trace"
+        );
+    }
+}

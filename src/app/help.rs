@@ -1,0 +1,167 @@
+//! "What am I looking at": an overlay that names every part of the window where it is (from
+//! the frame's own [`super::report::Report`]) and the walker's parts where they are this
+//! instant; and the keyboard shortcut sheet (`?`), printed from [`super::keys::SHORTCUTS`].
+
+use super::keys::SHORTCUTS;
+use super::TunerApp;
+use eframe::egui::{self, Align2, Color32, FontId, Pos2, Rect, RichText, Stroke};
+
+/// What each region is, for the overlay.
+const REGIONS: &[(&str, &str)] = &[
+    ("toolbar", "Toolbar: built-in presets, play / pause (Space), one control sample (→), restart (R), simulation speed, undo / redo of edits (Ctrl+Z / Ctrl+Shift+Z), the share link, the trace as CSV, plots on / off (P)."),
+    ("params", "Parameters of the run, grouped by the paper's sections. Drag a slider (Shift: ten times finer), or click it and use ← →; ▲ under a slider marks the paper preset's value, ↺ returns to this preset's default. A typed value outside the valid range is clamped and the status line says so."),
+    ("legend", "What the colours in the scene mean."),
+    ("phase", "Phase plane of the hip's horizontal motion relative to the support foot (Fig. 5): position against speed over the last 3 s, newest darkest; the red dot is now."),
+    ("status", "Status line: simulated time, steps, the hip speed at the last middle support moment (MSM), speed against real time, frame time and renderer. Indicators: slower (cannot keep up), reset pending, edited. Messages on the right; hover for the recent ones."),
+];
+
+/// What each plot shows.
+const PLOTS: &[(&str, &str)] = &[
+    ("torso", "Torso angle θtor; the sliding-mode law of eq. 20 keeps it at θtor^des."),
+    ("hip", "Hip height above the support foot and its set point y_hip^des (dashed red: eq. 23's target)."),
+    ("fy", "Vertical force on the support foot, the desired force of eq. 23 and its clip (dashed)."),
+    ("fx", "Horizontal force on the support foot and the friction bounds ±μF_y: outside them the foot slips."),
+    ("tau", "Joint torques of both legs and the actuator limit ±τ_max (dashed)."),
+];
+
+const INK: Color32 = Color32::from_rgb(20, 60, 140);
+
+impl TunerApp {
+    /// The help overlay, when on.
+    pub(super) fn help_overlay(&mut self, ui: &mut egui::Ui) {
+        if !self.view.help {
+            return;
+        }
+        let ctx = ui.ctx().clone();
+        let screen = self.report.screen;
+        egui::Area::new(egui::Id::unique("help overlay"))
+            .order(egui::Order::Foreground)
+            .fixed_pos(screen.min)
+            .interactable(false)
+            .show(&ctx, |ui| {
+                let painter = ui.painter();
+                for (name, text) in REGIONS {
+                    if let Some(r) = self.report.regions.get(name) {
+                        callout(painter, *r, text, screen);
+                    }
+                }
+                for p in &self.report.plots {
+                    if let Some((_, text)) = PLOTS.iter().find(|(id, _)| *id == p.id) {
+                        let r = Rect::from_min_max(
+                            Pos2::new(p.frame.center().x - 0.1 * p.frame.width(), p.frame.top()),
+                            p.frame.max,
+                        );
+                        callout(painter, r, text, screen);
+                    }
+                }
+                if let Some(scene) = self.report.regions.get("scene").copied() {
+                    for (i, (name, pos)) in self.scene_points.points.iter().enumerate() {
+                        if !scene.contains(*pos) {
+                            continue;
+                        }
+                        // Labels fan out to the left and right of the walker.
+                        let left = i % 2 == 0;
+                        let dx = if left { -130.0 } else { 130.0 };
+                        let at = Pos2::new(
+                            (pos.x + dx).clamp(scene.left() + 60.0, scene.right() - 60.0),
+                            (pos.y - 10.0 - 14.0 * (i / 2) as f32)
+                                .clamp(scene.top() + 10.0, scene.bottom() - 10.0),
+                        );
+                        painter.line_segment([*pos, at], Stroke::new(1.0, INK));
+                        painter.circle_filled(*pos, 3.0, INK);
+                        let g = painter.layout_no_wrap(
+                            name.to_string(),
+                            FontId::proportional(12.0),
+                            INK,
+                        );
+                        let r = Rect::from_center_size(at, g.size() + egui::vec2(8.0, 4.0));
+                        painter.rect_filled(
+                            r,
+                            3.0,
+                            Color32::from_rgba_unmultiplied(255, 255, 255, 235),
+                        );
+                        painter.rect_stroke(
+                            r,
+                            3.0,
+                            Stroke::new(1.0, INK),
+                            egui::StrokeKind::Inside,
+                        );
+                        painter.galley(r.min + egui::vec2(4.0, 2.0), g, INK);
+                    }
+                }
+            });
+        egui::Area::new(egui::Id::unique("help close"))
+            .order(egui::Order::Tooltip)
+            .anchor(Align2::CENTER_TOP, egui::vec2(0.0, 40.0))
+            .show(&ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.label(RichText::new("What am I looking at").strong());
+                        if ui.button("Close (H or Esc)").clicked() {
+                            self.view.help = false;
+                        }
+                        if ui.button("Shortcuts (?)").clicked() {
+                            self.view.shortcuts = true;
+                        }
+                    });
+                });
+            });
+    }
+
+    /// The keyboard shortcut sheet, when on.
+    pub(super) fn shortcut_sheet(&mut self, ui: &mut egui::Ui) {
+        let mut open = self.view.shortcuts;
+        egui::Window::new("Keyboard shortcuts")
+            .open(&mut open)
+            .collapsible(false)
+            .resizable(false)
+            .anchor(Align2::CENTER_CENTER, egui::Vec2::ZERO)
+            .show(ui.ctx(), |ui| {
+                egui::ScrollArea::vertical()
+                    .max_height(self.report.screen.height() * 0.7)
+                    .show(ui, |ui| {
+                        for (section, list) in SHORTCUTS {
+                            ui.label(RichText::new(*section).strong());
+                            egui::Grid::new(*section)
+                                .num_columns(2)
+                                .spacing([16.0, 2.0])
+                                .show(ui, |ui| {
+                                    for s in *list {
+                                        ui.label(RichText::new(s.keys).monospace());
+                                        ui.add(egui::Label::new(s.action).wrap());
+                                        ui.end_row();
+                                    }
+                                });
+                            ui.add_space(6.0);
+                        }
+                    });
+            });
+        self.view.shortcuts = open;
+    }
+}
+
+/// A box with `text` inside region `r`, near its top-left, kept on screen.
+fn callout(painter: &egui::Painter, r: Rect, text: &str, screen: Rect) {
+    let width = (r.width() - 16.0).clamp(140.0, 380.0);
+    let g = painter.layout(text.to_string(), FontId::proportional(12.0), INK, width);
+    let size = g.size() + egui::vec2(12.0, 8.0);
+    let mut min = r.min + egui::vec2(8.0, 8.0);
+    min.x = min
+        .x
+        .min(screen.right() - size.x - 4.0)
+        .max(screen.left() + 4.0);
+    min.y = min
+        .y
+        .min(screen.bottom() - size.y - 4.0)
+        .max(screen.top() + 4.0);
+    let b = Rect::from_min_size(min, size);
+    painter.rect_stroke(
+        r.shrink(1.0),
+        4.0,
+        Stroke::new(1.5, INK),
+        egui::StrokeKind::Inside,
+    );
+    painter.rect_filled(b, 4.0, Color32::from_rgba_unmultiplied(255, 255, 250, 240));
+    painter.rect_stroke(b, 4.0, Stroke::new(1.0, INK), egui::StrokeKind::Inside);
+    painter.galley(b.min + egui::vec2(6.0, 4.0), g, INK);
+}

@@ -1,0 +1,352 @@
+//! The scene: a legend strip (wrapped to the scene's width, never over the walker), the walker
+//! on its terrain drawn by our renderer, the fall banner over the ground (not over the falling
+//! walker), the stop-time line, and the phase plane of the hip's horizontal motion (Fig. 5):
+//! right of the scene in a wide window, an inset in its corner in a narrow one.
+
+use super::TunerApp;
+use crate::render::{self, geometry, geometry::palette, Layer};
+use eframe::egui::{self, Color32, FontId, Pos2, Rect, RichText};
+use std::sync::Arc;
+
+/// Length of a contact-force arrow per newton, m (0.3 m per kN).
+pub const FORCE_SCALE_M_PER_N: f64 = 0.3 / 1000.0;
+/// Height of the world the scene shows, m.
+const VIEW_H_M: f64 = 1.8;
+/// World height at the middle of the scene, m (ground a third from the bottom).
+const VIEW_MID_M: f64 = 0.62;
+
+/// Where the scene's named elements are on screen this frame (for the help overlay).
+#[derive(Clone, Debug, Default)]
+pub struct ScenePoints {
+    /// Element name and its position, points.
+    pub points: Vec<(&'static str, Pos2)>,
+}
+
+impl TunerApp {
+    /// The central area: legend, scene and phase plane.
+    pub(super) fn scene_area(&mut self, ui: &mut egui::Ui, full: Rect, narrow: bool) {
+        let (scene_col, phase) = if narrow {
+            (full, None)
+        } else {
+            let phase_w = (full.width() * 0.3).clamp(170.0, 360.0).min(full.height());
+            let scene =
+                Rect::from_min_max(full.min, Pos2::new(full.max.x - phase_w - 6.0, full.max.y));
+            let phase = Rect::from_min_size(
+                Pos2::new(full.max.x - phase_w, full.min.y),
+                egui::vec2(phase_w, phase_w.min(full.height())),
+            );
+            (scene, Some(phase))
+        };
+        let legend_h = self.scene_legend(ui, scene_col);
+        let scene = Rect::from_min_max(
+            Pos2::new(scene_col.min.x, scene_col.min.y + legend_h),
+            scene_col.max,
+        );
+        self.report.region(
+            "legend",
+            Rect::from_min_size(scene_col.min, egui::vec2(scene_col.width(), legend_h)),
+        );
+        self.report.region("scene", scene);
+        self.scene(ui, scene);
+        let phase = phase.unwrap_or_else(|| {
+            let s = (scene.width() * 0.4).min(scene.height() * 0.5).max(90.0);
+            Rect::from_min_size(Pos2::new(scene.max.x - s, scene.min.y), egui::vec2(s, s))
+        });
+        self.report.region("phase", phase);
+        self.phase_plot(ui, phase);
+    }
+
+    /// The legend strip over the scene, one line: as many entries as fit, the rest on hover.
+    /// Returns its height.
+    fn scene_legend(&mut self, ui: &mut egui::Ui, col: Rect) -> f32 {
+        let items: [(Color32, &str, bool); 7] = [
+            (palette::SUPPORT, "support leg", false),
+            (palette::SWING, "swing leg", false),
+            (palette::TORSO, "torso (dot: COM)", false),
+            (palette::FORCE, "contact force (sticking)", false),
+            (palette::SLIP, "slipping", false),
+            (palette::CONE, "friction cone", false),
+            (palette::PATH, "swing path, eqs. 14–15", true),
+        ];
+        let scale = format!(
+            "arrows {} m per kN · ticks every 0.5 m",
+            FORCE_SCALE_M_PER_N * 1000.0
+        );
+        let full_text = items
+            .iter()
+            .map(|(_, t, _)| *t)
+            .chain([scale.as_str()])
+            .collect::<Vec<_>>()
+            .join(" · ");
+        let h = 16.0;
+        let strip = Rect::from_min_size(
+            col.min + egui::vec2(4.0, 2.0),
+            egui::vec2(col.width() - 8.0, h),
+        );
+        let painter = ui.painter_at(strip);
+        let font = FontId::proportional(11.5);
+        let ink = ui.visuals().text_color();
+        let more_w = 46.0;
+        let mut x = strip.left();
+        let y = strip.center().y;
+        let mut all = true;
+        let entries = items
+            .iter()
+            .map(|(c, t, d)| (Some((*c, *d)), t.to_string()))
+            .chain([(None, scale.clone())]);
+        for (swatch, text) in entries {
+            let g = painter.layout_no_wrap(
+                text,
+                font.clone(),
+                if swatch.is_some() {
+                    ink
+                } else {
+                    ui.visuals().weak_text_color()
+                },
+            );
+            let w = g.size().x + if swatch.is_some() { 18.0 } else { 0.0 } + 10.0;
+            if x + w > strip.right() - more_w {
+                all = false;
+                break;
+            }
+            if let Some((color, dashed)) = swatch {
+                let stroke = egui::Stroke::new(3.0, color);
+                if dashed {
+                    painter.line_segment([Pos2::new(x, y), Pos2::new(x + 5.0, y)], stroke);
+                    painter.line_segment([Pos2::new(x + 8.0, y), Pos2::new(x + 14.0, y)], stroke);
+                } else {
+                    painter.line_segment([Pos2::new(x, y), Pos2::new(x + 14.0, y)], stroke);
+                }
+                x += 18.0;
+            }
+            let gw = g.size().x;
+            painter.galley(Pos2::new(x, y - 0.5 * g.size().y), g, ink);
+            x += gw + 10.0;
+        }
+        let r = ui.interact(
+            strip,
+            ui.scope_id().with("scene legend"),
+            egui::Sense::hover(),
+        );
+        if !all {
+            painter.text(
+                Pos2::new(x, y),
+                egui::Align2::LEFT_CENTER,
+                "… more",
+                font,
+                ui.visuals().hyperlink_color,
+            );
+        }
+        r.on_hover_text(format!(
+            "Scene: {full_text}. Help (H) names the parts where they are."
+        ));
+        h + 4.0
+    }
+
+    /// The walker, its terrain, forces and swing path.
+    fn scene(&mut self, ui: &mut egui::Ui, rect: Rect) {
+        let w = &self.driver.walker;
+        let sim = &w.sim;
+        let pose = &sim.data.pose;
+        let hip = pose.point(&sim.model.hip);
+        // The camera follows the hip smoothly (time constant 0.15 s, whatever the frame rate).
+        let dt = ui.input(|i| i.unstable_dt).clamp(0.0, 1.0) as f64;
+        self.camera_x += (hip[0] - self.camera_x) * (1.0 - (-dt / 0.15).exp());
+        if (hip[0] - self.camera_x).abs() > 2.0 {
+            self.camera_x = hip[0];
+        }
+        let size = [rect.width(), rect.height()];
+        let per_point = VIEW_H_M / size[1].max(1.0) as f64;
+        let center = [self.camera_x, VIEW_MID_M];
+        let mut mesh = geometry::Mesh::new(center, per_point);
+        let d = &sim.data;
+        let input = geometry::SceneInput {
+            model: &sim.model,
+            terrain: &sim.terrain,
+            pose,
+            forces: [d.contact_st.force, d.contact_sw.force],
+            normals: [d.contact_st.normal, d.contact_sw.normal],
+            normal_forces: [d.contact_st.normal_force, d.contact_sw.normal_force],
+            slipping: [d.contact_st.slipping, d.contact_sw.slipping],
+            mu: sim.contact.mu,
+            plan: Some((w.ctrl.plan(), w.ctrl.params.y_des)),
+            force_scale: FORCE_SCALE_M_PER_N,
+        };
+        let half_width = 0.5 * size[0] as f64 * per_point;
+        geometry::scene(&mut mesh, &input, half_width);
+        // Where the named elements are, for the help overlay.
+        let to_screen = |p: [f64; 2]| {
+            Pos2::new(
+                rect.center().x + ((p[0] - center[0]) / per_point) as f32,
+                rect.center().y - ((p[1] - center[1]) / per_point) as f32,
+            )
+        };
+        let m = &sim.model;
+        let mid = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+        let knee_st = pose.point(&m.knee_st);
+        let knee_sw = pose.point(&m.knee_sw);
+        let top = pose.point(&m.torso_top);
+        let foot_st = pose.base;
+        let ground_x = (self.camera_x / 0.5).round() * 0.5 + 0.5;
+        let ground = [ground_x, sim.terrain.height(ground_x)];
+        self.scene_points.points = vec![
+            ("torso", to_screen(mid(hip, top))),
+            ("support leg", to_screen(mid(foot_st, knee_st))),
+            ("swing leg", to_screen(mid(hip, knee_sw))),
+            ("hip", to_screen(hip)),
+            (
+                "contact force and friction cone",
+                to_screen([foot_st[0], foot_st[1] + 0.1]),
+            ),
+            (
+                "ground: eq. 25 terrain, ticks every 0.5 m",
+                to_screen(ground),
+            ),
+        ];
+        if let Some(r) = &self.renderer {
+            r.paint(
+                ui,
+                rect,
+                render::Callback {
+                    layer: Layer::SCENE,
+                    uniforms: mesh.uniforms(size),
+                    vertices: Arc::new(mesh.vertices),
+                },
+            );
+        }
+        let at_until = self.driver.at_until.then(|| (w.time(), w.trace_hash()));
+        if let biped_core::walk::Status::Fallen { time, reason } = self.driver.walker.status.clone()
+        {
+            // Over the ground, under the walker: the fall stays in view.
+            let banner = Rect::from_center_size(
+                rect.center_bottom() - egui::vec2(0.0, 40.0),
+                egui::vec2(rect.width().min(560.0) - 8.0, 60.0),
+            );
+            self.report.region("fall banner", banner);
+            ui.scope_builder(egui::UiBuilder::new().max_rect(banner), |ui| {
+                egui::Frame::new()
+                    .fill(Color32::from_rgb(255, 228, 228))
+                    .stroke(egui::Stroke::new(1.0, Color32::from_rgb(200, 40, 40)))
+                    .inner_margin(6.0)
+                    .show(ui, |ui| {
+                        ui.horizontal_wrapped(|ui| {
+                            ui.label(
+                                RichText::new(format!("Fell at t = {time:.3} s: {reason}"))
+                                    .strong(),
+                            );
+                            if ui.button("Reset (R)").clicked() {
+                                self.driver.reset();
+                            }
+                        });
+                    });
+            });
+        }
+        if let Some((t, hash)) = at_until {
+            ui.painter_at(rect).text(
+                rect.center_bottom() - egui::vec2(0.0, 8.0),
+                egui::Align2::CENTER_BOTTOM,
+                format!("stopped at t = {t:.3} s (the link's stop time) · trace hash {hash:016x}"),
+                FontId::monospace(13.0),
+                Color32::from_rgb(30, 30, 30),
+            );
+        }
+    }
+
+    /// The phase plane of the hip's horizontal motion (Fig. 5), the last 3 s.
+    fn phase_plot(&mut self, ui: &mut egui::Ui, rect: Rect) {
+        let trail = self.driver.history.trail.points();
+        let mut x_lo: f64 = -0.3;
+        let mut x_hi: f64 = 0.3;
+        let mut v_lo: f64 = -0.2;
+        let mut v_hi: f64 = 1.5;
+        for p in trail {
+            x_lo = x_lo.min(p[0]);
+            x_hi = x_hi.max(p[0]);
+            v_lo = v_lo.min(p[1]);
+            v_hi = v_hi.max(p[1]);
+        }
+        let bounds = [x_lo, x_hi, v_lo, v_hi];
+        let compact = rect.width() < 200.0;
+        let plot = if compact {
+            rect.shrink2(egui::vec2(4.0, 14.0))
+        } else {
+            rect.shrink2(egui::vec2(36.0, 22.0))
+        };
+        let size = [plot.width(), plot.height()];
+        let mut mesh = geometry::Mesh::new([0.5 * size[0] as f64, 0.5 * size[1] as f64], 1.0);
+        geometry::phase(
+            &mut mesh,
+            trail,
+            bounds,
+            size,
+            Color32::from_rgb(40, 90, 200),
+        );
+        let painter = ui.painter_at(rect);
+        painter.rect_stroke(
+            plot,
+            0.0,
+            egui::Stroke::new(1.0, Color32::from_gray(160)),
+            egui::StrokeKind::Inside,
+        );
+        if let Some(r) = &self.renderer {
+            r.paint(
+                ui,
+                plot,
+                render::Callback {
+                    layer: Layer::PHASE,
+                    uniforms: mesh.uniforms(size),
+                    vertices: Arc::new(mesh.vertices),
+                },
+            );
+        }
+        let font = FontId::proportional(11.0);
+        let grey = Color32::from_gray(60);
+        painter.text(
+            rect.center_top() + egui::vec2(0.0, 2.0),
+            egui::Align2::CENTER_TOP,
+            if compact {
+                "phase plane (Fig. 5)"
+            } else {
+                "phase plane of the hip (Fig. 5), last 3 s"
+            },
+            FontId::proportional(11.5),
+            grey,
+        );
+        if compact {
+            return;
+        }
+        let label = |pos: Pos2, align: egui::Align2, text: String| {
+            painter.text(pos, align, text, font.clone(), grey);
+        };
+        label(
+            plot.left_bottom() + egui::vec2(0.0, 3.0),
+            egui::Align2::LEFT_TOP,
+            format!("{x_lo:.2}"),
+        );
+        label(
+            plot.right_bottom() + egui::vec2(0.0, 3.0),
+            egui::Align2::RIGHT_TOP,
+            format!("{x_hi:.2}"),
+        );
+        label(
+            plot.center_bottom() + egui::vec2(0.0, 3.0),
+            egui::Align2::CENTER_TOP,
+            "x_hip (m)".into(),
+        );
+        label(
+            plot.left_top() - egui::vec2(3.0, 0.0),
+            egui::Align2::RIGHT_TOP,
+            format!("{v_hi:.1}"),
+        );
+        label(
+            plot.left_bottom() - egui::vec2(3.0, 0.0),
+            egui::Align2::RIGHT_BOTTOM,
+            format!("{v_lo:.1}"),
+        );
+        label(
+            plot.left_center() - egui::vec2(3.0, 0.0),
+            egui::Align2::RIGHT_CENTER,
+            "v_hip\n(m/s)".into(),
+        );
+    }
+}
