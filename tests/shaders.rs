@@ -30,5 +30,5 @@ fn shaders_validate() {
 #[test]
 fn uniform_layout_matches_the_shader() {
     assert_eq!(std::mem::size_of::<biped::render::Uniforms>(), 16);
-    assert_eq!(std::mem::size_of::<biped::render::Vertex>(), 24);
+    assert_eq!(std::mem::size_of::<biped::render::Vertex>(), 12);
 }

@@ -197,6 +197,26 @@ function fixEmulatedPixelRatio(canvas) {
   ro.observe(canvas, { box: 'content-box' });
 }
 
+// The WebGL2 context, made before eframe asks for one (a canvas keeps the attributes of the first
+// request). eframe asks with the defaults, which give a 4× multisampled colour buffer and a depth
+// buffer: the app needs neither (its shapes carry their own anti-aliasing, nothing is 3-D), and in
+// software rendering (SwiftShader) every pixel of them costs. Opaque, since the app clears to an
+// opaque colour every frame.
+function prepareWebGl2(canvas) {
+  try {
+    canvas.getContext('webgl2', {
+      antialias: false,
+      depth: false,
+      stencil: false,
+      alpha: false,
+      premultipliedAlpha: true,
+      preserveDrawingBuffer: false,
+    });
+  } catch {
+    // No WebGL2: eframe's own attempt reports it.
+  }
+}
+
 // WebGPU when the browser gives an adapter, else WebGL2 (the app picks its renderer from this).
 async function hasWebGpuAdapter() {
   try {
@@ -230,7 +250,9 @@ async function main() {
   }
   watchPanics();
   try {
-    await handle.start(canvas, await hasWebGpuAdapter());
+    const webgpu = await hasWebGpuAdapter();
+    if (!webgpu) prepareWebGl2(canvas);
+    await handle.start(canvas, webgpu);
   } catch (e) {
     if (safe(() => handle.has_panicked(), false)) return; // the panic watcher reports it
     const gpu = 'gpu' in navigator ? 'WebGPU API present but no adapter' : 'no WebGPU';

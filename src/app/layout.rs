@@ -108,7 +108,7 @@ impl View {
     }
 }
 
-/// The app's look: the background under every panel is the clear colour, slider rails wide.
+/// The app's look: the background under every panel is the clear colour.
 pub fn style(ctx: &egui::Context) {
     ctx.global_style_mut(|s| {
         s.visuals.panel_fill = BACKGROUND;

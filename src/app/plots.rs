@@ -211,6 +211,13 @@ fn marks(input: &GridInput, min_px: f64) -> Vec<GridMark> {
         .collect()
 }
 
+/// A plot's legend, laid out: its box and swatches (drawn with the plot's lines), and its text.
+struct Legend {
+    rect: Rect,
+    swatches: Vec<(Pos2, Color32, bool)>,
+    texts: Vec<(Pos2, Arc<egui::Galley>)>,
+}
+
 /// Where one plot goes.
 #[derive(Clone, Copy)]
 struct Slot {
@@ -399,8 +406,12 @@ impl TunerApp {
             y: [b.min()[1], b.max()[1]],
             size: [frame.width() as f64, frame.height() as f64],
         };
-        self.draw_lines(ui, def, index, frame, &view);
-        self.legend(ui, def, frame);
+        let legend = self.legend(ui, def, frame);
+        self.draw_lines(ui, def, index, frame, &view, &legend);
+        let painter = ui.painter_at(frame);
+        for (pos, g) in legend.texts {
+            painter.galley(pos, g, ui.visuals().text_color());
+        }
         let hovered = resp
             .response
             .hover_pos()
@@ -431,6 +442,7 @@ impl TunerApp {
         index: usize,
         frame: Rect,
         view: &traces::View,
+        legend: &Legend,
     ) {
         let Some(renderer) = &self.renderer else {
             return;
@@ -447,7 +459,7 @@ impl TunerApp {
             traces::vline(&mut mesh, view, x, 1.0, GRID);
         }
         for r in &def.rules {
-            traces::hline(&mut mesh, view, r.y, 1.0, Some((6.0, 4.0)), GREY);
+            traces::hline(&mut mesh, view, r.y, 1.0, Some((9.0, 6.0)), GREY);
         }
         for tr in &def.traces {
             let w = if tr.style == Style::Thin { 1.0 } else { 1.5 };
@@ -455,6 +467,25 @@ impl TunerApp {
         }
         if let Some(ht) = self.hover_time {
             traces::vline(&mut mesh, view, ht, 1.0, Color32::from_gray(90));
+        }
+        // The legend's box and swatches, over the lines (points from the area's bottom-left).
+        let local = |p: Pos2| [(p.x - frame.left()) as f64, (frame.bottom() - p.y) as f64];
+        if legend.rect.is_positive() {
+            let r = legend.rect;
+            mesh.rect(
+                local(r.left_top()),
+                local(r.right_bottom()),
+                Color32::from_rgba_unmultiplied(240, 244, 249, 225),
+            );
+        }
+        for (p, color, dashed) in &legend.swatches {
+            let a = local(*p);
+            if *dashed {
+                mesh.rect([a[0], a[1] - 1.0], [a[0] + 5.0, a[1] + 1.0], *color);
+                mesh.rect([a[0] + 9.0, a[1] - 1.0], [a[0] + 14.0, a[1] + 1.0], *color);
+            } else {
+                mesh.rect([a[0], a[1] - 1.0], [a[0] + 14.0, a[1] + 1.0], *color);
+            }
         }
         renderer.paint(
             ui,
@@ -467,9 +498,9 @@ impl TunerApp {
         );
     }
 
-    /// The plot's legend: one line at the top of its data area.
-    fn legend(&self, ui: &egui::Ui, def: &Def<'_>, frame: Rect) {
-        let painter = ui.painter_at(frame);
+    /// The plot's legend, one line at the top of its data area: its box and swatches go into
+    /// the plot's mesh (drawn by our renderer over the lines), its text is egui's.
+    fn legend(&self, ui: &egui::Ui, def: &Def<'_>, frame: Rect) -> Legend {
         let font = FontId::proportional(SMALL);
         let mut items: Vec<(String, Color32, bool)> = def
             .traces
@@ -483,42 +514,32 @@ impl TunerApp {
                 .filter(|r| !r.name.is_empty())
                 .map(|r| (r.name.clone(), GREY, true)),
         );
-        let galleys: Vec<_> = items
-            .iter()
-            .map(|(n, _, _)| {
-                painter.layout_no_wrap(n.clone(), font.clone(), ui.visuals().text_color())
-            })
-            .collect();
-        let width: f32 = galleys.iter().map(|g| g.size().x + 22.0).sum::<f32>() + 4.0;
+        let ink = ui.visuals().text_color();
+        let mut legend = Legend {
+            rect: Rect::NOTHING,
+            swatches: Vec::new(),
+            texts: Vec::new(),
+        };
         let h = SMALL + 5.0;
-        let box_ = Rect::from_min_size(
-            frame.left_top() + egui::vec2(4.0, 2.0),
-            egui::vec2(width, h),
-        );
-        painter.rect_filled(
-            box_,
-            3.0,
-            Color32::from_rgba_unmultiplied(240, 244, 249, 215),
-        );
-        let mut x = box_.left() + 4.0;
-        let y = box_.center().y;
-        for ((_, color, dashed), g) in items.iter().zip(galleys) {
-            let stroke = egui::Stroke::new(2.0, *color);
-            if *dashed {
-                painter.line_segment([Pos2::new(x, y), Pos2::new(x + 5.0, y)], stroke);
-                painter.line_segment([Pos2::new(x + 9.0, y), Pos2::new(x + 14.0, y)], stroke);
-            } else {
-                painter.line_segment([Pos2::new(x, y), Pos2::new(x + 14.0, y)], stroke);
+        let top = frame.top() + 2.0;
+        let y = top + 0.5 * h;
+        let mut x = frame.left() + 8.0;
+        for (name, color, dashed) in items {
+            let g = ui.painter().layout_no_wrap(name, font.clone(), ink);
+            if x + 18.0 + g.size().x > frame.right() - 4.0 {
+                break;
             }
+            legend.swatches.push((Pos2::new(x, y), color, dashed));
             x += 18.0;
-            let gw = g.size().x;
-            painter.galley(
-                Pos2::new(x, y - 0.5 * g.size().y),
-                g,
-                ui.visuals().text_color(),
-            );
-            x += gw + 4.0;
+            let w = g.size().x;
+            legend.texts.push((Pos2::new(x, y - 0.5 * g.size().y), g));
+            x += w + 8.0;
         }
+        legend.rect = Rect::from_min_max(
+            Pos2::new(frame.left() + 4.0, top),
+            Pos2::new(x - 4.0, top + h),
+        );
+        legend
     }
 
     /// The values at the hovered time: a small box in the plot under the pointer, a line in

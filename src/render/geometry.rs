@@ -16,8 +16,8 @@ pub struct Mesh {
     pub per_point: f64,
 }
 
-fn rgba(c: Color32) -> [f32; 4] {
-    c.to_normalized_gamma_f32()
+fn rgba(c: Color32) -> [u8; 4] {
+    c.to_array()
 }
 
 impl Mesh {
@@ -30,7 +30,7 @@ impl Mesh {
         }
     }
 
-    fn v(&mut self, p: [f64; 2], c: [f32; 4]) {
+    fn v(&mut self, p: [f64; 2], c: [u8; 4]) {
         self.vertices.push(Vertex {
             pos: [
                 (p[0] - self.center[0]) as f32,
@@ -49,7 +49,7 @@ impl Mesh {
     }
 
     /// A quad with per-end colours (for fading trails).
-    fn quad2(&mut self, a: [f64; 2], b: [f64; 2], half: f64, ca: [f32; 4], cb: [f32; 4]) {
+    fn quad2(&mut self, a: [f64; 2], b: [f64; 2], half: f64, ca: [u8; 4], cb: [u8; 4]) {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len = (dx * dx + dy * dy).sqrt();
         if len <= 1e-12 {
@@ -78,6 +78,24 @@ impl Mesh {
         self.v(a, k);
         self.v(b, k);
         self.v(d, k);
+    }
+
+    /// A quad with corners `a0`, `a1` on one side and `b0`, `b1` on the other (a ribbon piece).
+    pub fn quad_between(
+        &mut self,
+        a0: [f64; 2],
+        a1: [f64; 2],
+        b0: [f64; 2],
+        b1: [f64; 2],
+        color: Color32,
+    ) {
+        let k = rgba(color);
+        self.v(a0, k);
+        self.v(a1, k);
+        self.v(b1, k);
+        self.v(a0, k);
+        self.v(b1, k);
+        self.v(b0, k);
     }
 
     /// A segment `width` screen points wide.
@@ -329,18 +347,28 @@ pub fn phase(
     }
     let n = trail.len();
     let half = 0.5 * 2.0 * mesh.per_point;
-    let base = color.to_normalized_gamma_f32();
+    let base = color;
     let fade = |i: usize| {
         let a = 0.08 + 0.92 * (i as f32 / n.max(1) as f32);
-        [base[0] * a, base[1] * a, base[2] * a, base[3] * a]
+        rgba(base.gamma_multiply(a))
     };
+    // Samples closer than this to the last one drawn are skipped: at 1 kHz the trail moves a
+    // fraction of a point per sample, and every quad costs in software rendering.
+    let min_step = 1.5 * mesh.per_point;
+    let mut last_drawn = 0;
     for i in 1..n {
-        let (a, b) = (map(trail[i - 1]), map(trail[i]));
+        let (a, b) = (map(trail[last_drawn]), map(trail[i]));
         // Role exchanges make x_hip jump: no line across them.
         if (trail[i][0] - trail[i - 1][0]).abs() > 0.05 {
+            last_drawn = i;
             continue;
         }
-        mesh.quad2(a, b, half, fade(i - 1), fade(i));
+        let d = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        if d < min_step && i + 1 < n {
+            continue;
+        }
+        mesh.quad2(a, b, half, fade(last_drawn), fade(i));
+        last_drawn = i;
     }
     if let Some(last) = trail.last() {
         mesh.disc(map(*last), 5.0, Color32::from_rgb(200, 30, 30));

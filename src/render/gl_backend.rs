@@ -78,7 +78,7 @@ impl Resources {
                 gl.enable_vertex_attrib_array(0);
                 gl.vertex_attrib_pointer_f32(0, 2, glow::FLOAT, false, stride, 0);
                 gl.enable_vertex_attrib_array(1);
-                gl.vertex_attrib_pointer_f32(1, 4, glow::FLOAT, false, stride, 8);
+                gl.vertex_attrib_pointer_f32(1, 4, glow::UNSIGNED_BYTE, true, stride, 8);
                 gl.bind_vertex_array(None);
                 LayerBuffers {
                     vao,

@@ -30,14 +30,16 @@ pub const GL_VERTEX_SHADER: &str = include_str!("../../shaders/scene.vert");
 /// The GLSL ES 3.00 fragment shader of the WebGL2 backend.
 pub const GL_FRAGMENT_SHADER: &str = include_str!("../../shaders/scene.frag");
 
-/// One vertex: position in world units relative to the camera, premultiplied RGBA.
+/// One vertex: position in world units relative to the camera, premultiplied RGBA (8 bits a
+/// channel, read as normalised floats: 12 bytes a vertex, half of what f32 colours take; the
+/// vertices cross into the GPU process every frame).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Vertex {
     /// Position, world units relative to the view centre.
     pub pos: [f32; 2],
-    /// Premultiplied colour.
-    pub color: [f32; 4],
+    /// Premultiplied colour, gamma-encoded (as egui's `Color32`).
+    pub color: [u8; 4],
 }
 
 /// Mirrors `Uniforms` in scene.wgsl: `scale` at offset 0, `offset` at offset 8; 16 bytes.

@@ -89,17 +89,12 @@ pub fn trace<P>(
         }
         return;
     }
-    // Envelope: per pixel column, the range of the values in it and the last value before it.
+    // Envelope: per pixel column, the range of the values in it joined to the last value
+    // before it; then a ribbon through the columns' ranges, its straight stretches merged.
+    let mut ribbon = Ribbon::new(half, color);
     let mut col = i64::MIN;
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut last: Option<f64> = None;
-    let flush = |col: i64, lo: f64, hi: f64, mesh: &mut Mesh| {
-        if col == i64::MIN || lo > hi {
-            return;
-        }
-        let x = col as f64 + 0.5;
-        mesh.rect([x - half, lo - half], [x + half, hi + half], color);
-    };
     for p in pts {
         let [t, y] = at(p);
         if !y.is_finite() {
@@ -108,9 +103,10 @@ pub fn trace<P>(
         let c = view.px(t).floor() as i64;
         let v = view.py(y);
         if c != col {
-            flush(col, lo, hi, mesh);
+            if col != i64::MIN {
+                ribbon.push(mesh, col as f64 + 0.5, lo, hi);
+            }
             col = c;
-            // Join to the previous column's last value.
             lo = last.map_or(v, |l| l.min(v));
             hi = last.map_or(v, |l| l.max(v));
         }
@@ -118,7 +114,107 @@ pub fn trace<P>(
         hi = hi.max(v);
         last = Some(v);
     }
-    flush(col, lo, hi, mesh);
+    if col != i64::MIN {
+        ribbon.push(mesh, col as f64 + 0.5, lo, hi);
+    }
+    ribbon.finish(mesh);
+}
+
+/// How far (points) a merged ribbon may stray from the columns it stands for.
+const RIBBON_TOLERANCE: f64 = 0.35;
+
+/// A band through a sequence of columns `[lo, hi]`, drawn as quads between kept columns. A
+/// stretch over which both edges stay within [`RIBBON_TOLERANCE`] of straight lines is one quad
+/// (the "sleeve" method: the range of slopes through every column's tolerance window is narrowed
+/// column by column; when it empties, the stretch ends). Smooth signals cost a few quads per
+/// hundred columns; spikes keep a quad per column.
+struct Ribbon {
+    half: f64,
+    color: Color32,
+    /// The stretch's start: x, lo, hi.
+    anchor: Option<[f64; 3]>,
+    /// Slopes still possible for the lower and upper edge.
+    lo_slopes: [f64; 2],
+    hi_slopes: [f64; 2],
+    /// The last column taken into the stretch.
+    end: Option<[f64; 3]>,
+}
+
+impl Ribbon {
+    fn new(half: f64, color: Color32) -> Self {
+        Self {
+            half,
+            color,
+            anchor: None,
+            lo_slopes: [f64::NEG_INFINITY, f64::INFINITY],
+            hi_slopes: [f64::NEG_INFINITY, f64::INFINITY],
+            end: None,
+        }
+    }
+
+    fn push(&mut self, mesh: &mut Mesh, x: f64, lo: f64, hi: f64) {
+        let Some(a) = self.anchor else {
+            self.anchor = Some([x, lo, hi]);
+            return;
+        };
+        let dx = x - a[0];
+        if dx <= 0.0 {
+            return;
+        }
+        let tol = RIBBON_TOLERANCE;
+        let narrow = |s: [f64; 2], v: f64, v0: f64| {
+            [s[0].max((v - tol - v0) / dx), s[1].min((v + tol - v0) / dx)]
+        };
+        let lo_s = narrow(self.lo_slopes, lo, a[1]);
+        let hi_s = narrow(self.hi_slopes, hi, a[2]);
+        if lo_s[0] <= lo_s[1] && hi_s[0] <= hi_s[1] {
+            self.lo_slopes = lo_s;
+            self.hi_slopes = hi_s;
+            self.end = Some([x, lo, hi]);
+            return;
+        }
+        // The stretch ends at the last column it could take; the next one starts there.
+        self.flush(mesh);
+        self.push(mesh, x, lo, hi);
+    }
+
+    /// Draws the stretch so far and starts the next one at its end.
+    fn flush(&mut self, mesh: &mut Mesh) {
+        let (Some(a), Some(e)) = (self.anchor, self.end) else {
+            return;
+        };
+        let dx = e[0] - a[0];
+        let mid = |s: [f64; 2]| 0.5 * (s[0] + s[1]);
+        let b = [
+            e[0],
+            a[1] + mid(self.lo_slopes) * dx,
+            a[2] + mid(self.hi_slopes) * dx,
+        ];
+        let h = self.half;
+        mesh.quad_between(
+            [a[0], a[1] - h],
+            [a[0], a[2] + h],
+            [b[0], b[1] - h],
+            [b[0], b[2] + h],
+            self.color,
+        );
+        self.anchor = Some(b);
+        self.end = None;
+        self.lo_slopes = [f64::NEG_INFINITY, f64::INFINITY];
+        self.hi_slopes = [f64::NEG_INFINITY, f64::INFINITY];
+    }
+
+    fn finish(&mut self, mesh: &mut Mesh) {
+        match (self.anchor, self.end) {
+            (Some(_), Some(_)) => self.flush(mesh),
+            (Some(a), None) => {
+                // A single column: a bar.
+                let h = self.half;
+                mesh.rect([a[0] - h, a[1] - h], [a[0] + h, a[2] + h], self.color);
+            }
+            _ => {}
+        }
+    }
 }
 
 /// A horizontal line at value `y` across the area, dashed (`dash`, `gap` in points) or solid.
@@ -171,18 +267,69 @@ mod tests {
     }
 
     #[test]
-    fn dense_series_cost_one_bar_per_column_and_keep_their_spikes() {
-        // 2500 samples over 100 columns with one spike.
+    fn dense_series_cost_little_and_keep_their_spikes() {
+        // 2500 samples over 100 columns, flat but for one spike.
         let pts: Vec<[f64; 2]> = (0..2500)
             .map(|i| [i as f64 / 25.0, if i == 1234 { 0.9 } else { 0.0 }])
             .collect();
         let mut m = Mesh::new([50.0, 25.0], 1.0);
         trace(&mut m, &pts, |p| *p, &view(100), 1.5, Color32::RED);
-        // 101 columns at most (both edges), 6 vertices each.
-        assert!(m.vertices.len() <= 102 * 6, "{} vertices", m.vertices.len());
+        // Flat stretches merge: a handful of quads, not one per column.
+        assert!(m.vertices.len() <= 8 * 6, "{} vertices", m.vertices.len());
         let top = m.vertices.iter().map(|v| v.pos[1]).fold(f32::MIN, f32::max);
         // The spike reaches 0.9 → 47.5 points (relative to the mesh centre at 25).
         assert!(top + 25.0 > 47.0, "the spike is lost: top {top}");
+    }
+
+    /// The merged ribbon covers every column's range to within the tolerance.
+    #[test]
+    fn the_ribbon_stays_on_the_columns() {
+        let pts: Vec<[f64; 2]> = (0..5000)
+            .map(|i| {
+                let t = i as f64 / 50.0;
+                [t, 0.6 * (t * 0.7).sin() + 0.05 * (t * 13.0).sin()]
+            })
+            .collect();
+        let v = view(100);
+        let mut m = Mesh::new([50.0, 25.0], 1.0);
+        trace(&mut m, &pts, |p| *p, &v, 1.0, Color32::RED);
+        let quads = m.vertices.len() / 6;
+        assert!(
+            quads < 100,
+            "{quads} quads for 100 columns of a smooth signal"
+        );
+        // Per column, the data's range must lie inside the drawn band (± tolerance + width).
+        for c in 0..100 {
+            let x = c as f64 + 0.5;
+            let (lo, hi) = pts
+                .iter()
+                .filter(|p| (v.px(p[0]).floor() as i64) == c)
+                .map(|p| v.py(p[1]))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                    (a.min(y), b.max(y))
+                });
+            let mut cover = (f64::INFINITY, f64::NEG_INFINITY);
+            for q in m.vertices.chunks(6) {
+                let xs: Vec<f64> = q.iter().map(|v| v.pos[0] as f64 + 50.0).collect();
+                let (x0, x1) = (
+                    xs.iter().cloned().fold(f64::INFINITY, f64::min),
+                    xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+                );
+                if x < x0 - 1e-6 || x > x1 + 1e-6 {
+                    continue;
+                }
+                for v in q {
+                    cover.0 = cover.0.min(v.pos[1] as f64 + 25.0);
+                    cover.1 = cover.1.max(v.pos[1] as f64 + 25.0);
+                }
+            }
+            assert!(
+                cover.0 <= lo + 0.5 + RIBBON_TOLERANCE && cover.1 >= hi - 0.5 - RIBBON_TOLERANCE,
+                "column {c}: data {lo:.2} … {hi:.2}, drawn {:.2} … {:.2}",
+                cover.0,
+                cover.1
+            );
+        }
     }
 
     #[test]
