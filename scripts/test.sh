@@ -30,4 +30,4 @@ step "web: Node.js smoke test of the WASM core (same hashes as native)"
 (cd tests/web && node --test node-smoke.test.mjs)
 
 step "web: browser tests (headless Chromium: WebGPU, WebGL2, error pages)"
-(cd tests/web && node --test --test-concurrency=1 browser.test.mjs)
+(cd tests/web && node --test --test-concurrency=1 browser.test.mjs tuner.test.mjs)

@@ -213,6 +213,8 @@ impl TunerApp {
 
         self.help_overlay(ui);
         self.shortcut_sheet(ui);
+        self.report.help = self.view.help;
+        self.report.shortcuts = self.view.shortcuts;
         changes
     }
 

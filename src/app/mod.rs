@@ -162,11 +162,16 @@ impl TunerApp {
         }
     }
 
-    /// Opens a share link or fragment (from the JS API, or typed into the address bar): the valid
-    /// part is applied and started, every rejected part becomes a notice, and a link that cannot
-    /// start keeps the last good parameters. The address bar keeps the link as given when parts
-    /// of it were refused (so it can be corrected); otherwise it shows what was applied.
+    /// Opens a share link or fragment (the JS API): the valid part is applied and started,
+    /// every rejected part becomes a notice, and a link that cannot start keeps the last good
+    /// parameters. What is applied becomes a new history entry (undo returns to what was before).
     pub fn open_link(&mut self, text: &str) {
+        self.load_link(text);
+        self.force_entry = true;
+    }
+
+    /// Parses and loads a link; the notices say what was refused.
+    fn load_link(&mut self, text: &str) {
         let parsed = parse_link(text);
         self.notices = parsed.notices;
         self.driver.load(parsed.preset);
@@ -176,12 +181,18 @@ impl TunerApp {
                 message: format!("the link's preset cannot start: {e}; kept the previous one"),
             });
         }
+        self.pasted = (!self.notices.is_empty()).then(|| text.to_string());
+    }
+
+    /// Opens a fragment the address bar got from elsewhere (typed, pasted, back/forward). When
+    /// parts of it were refused the address bar keeps it as given, so it can be corrected;
+    /// otherwise it shows what was applied.
+    fn open_navigated(&mut self, frag: &str) {
+        self.load_link(frag);
         let applied = fragment(&self.driver.preset);
         if self.notices.is_empty() {
-            self.pasted = None;
             self.url.replace(&applied);
         } else {
-            self.pasted = Some(text.to_string());
             self.url.applied(&applied);
         }
     }
@@ -207,7 +218,7 @@ impl TunerApp {
                 return;
             }
         }
-        self.open_link(&frag);
+        self.open_navigated(&frag);
     }
 
     /// Sets one parameter by key (the JS API); the error names the problem.

@@ -221,7 +221,6 @@ struct Legend {
 /// Where one plot goes.
 #[derive(Clone, Copy)]
 struct Slot {
-    index: usize,
     height: f32,
     last: bool,
     follow: [f64; 2],
@@ -258,13 +257,10 @@ impl TunerApp {
                     .on_hover_text("Show or hide this plot (the others take its room)");
             }
             ui.separator();
-            if !self.view.narrow {
-                ui.label(
-                    RichText::new("drag: pan · Ctrl+wheel: zoom · double-click: follow")
-                        .small()
-                        .weak(),
-                );
-            }
+            ui.label(RichText::new("(?)").small().weak()).on_hover_text(
+                "Drag a plot to pan (the time axes move together), Ctrl+wheel to zoom, \
+                 double-click to follow the data again; hover to read the values.",
+            );
         });
         match self.view.plot_view {
             PlotView::Time => self.time_plots(ui),
@@ -309,25 +305,69 @@ impl TunerApp {
         let defs = defs(&self.driver.history, lim);
         let group = egui::Id::unique("time axis");
         let mut hover_t = None;
+        let mut laid = Vec::new();
         for (k, &index) in shown.iter().enumerate() {
             let last = k + 1 == shown.len();
             let slot = Slot {
-                index,
                 height: each + if last { TIME_AXIS_H } else { 0.0 },
                 last,
                 follow,
                 group,
             };
-            let (report, hovered) = self.one_plot(ui, &defs[index], &slot);
+            let (report, hovered, view) = self.one_plot(ui, &defs[index], &slot);
             hover_t = hover_t.or(hovered);
+            laid.push((index, report.frame, view, hovered.is_some()));
             self.report.plots.push(report);
+        }
+        // Every plot's grid, lines and legend box in one mesh, one draw: each draw costs in
+        // software rendering, and splits egui's batches around it.
+        let area = laid
+            .iter()
+            .fold(Rect::NOTHING, |r, (_, f, _, _)| r.union(*f));
+        let mut mesh = Mesh::new([0.5 * area.width() as f64, 0.5 * area.height() as f64], 1.0);
+        let mut legends = Vec::new();
+        for (index, frame, mut view, here) in laid {
+            view.origin = [
+                (frame.left() - area.left()) as f64,
+                (area.bottom() - frame.bottom()) as f64,
+            ];
+            let legend = self.legend(ui, &defs[index], frame);
+            self.draw_lines(&mut mesh, &defs[index], &view, &legend, area);
+            legends.push((index, frame, view, legend, here));
+        }
+        if let Some(renderer) = &self.renderer {
+            let size = [area.width(), area.height()];
+            renderer.paint(
+                ui,
+                area,
+                render::Callback {
+                    layer: Layer::plot(0),
+                    uniforms: mesh.uniforms(size),
+                    vertices: Arc::new(mesh.vertices),
+                },
+            );
+        }
+        for (index, frame, view, legend, here) in legends {
+            let painter = ui.painter_at(frame);
+            for (pos, g) in legend.texts {
+                painter.galley(pos, g, ui.visuals().text_color());
+            }
+            if let (Some(ht), true) = (self.hover_time, here) {
+                self.readout(ui, &defs[index], frame, &view, ht);
+            }
         }
         self.hover_time = hover_t;
     }
 
-    fn one_plot(&self, ui: &mut egui::Ui, def: &Def<'_>, slot: &Slot) -> (PlotReport, Option<f64>) {
+    /// Lays out one plot (egui_plot: axes, labels, interaction); returns what it drew, the time
+    /// under the pointer, and the view its lines are to be drawn in.
+    fn one_plot(
+        &self,
+        ui: &mut egui::Ui,
+        def: &Def<'_>,
+        slot: &Slot,
+    ) -> (PlotReport, Option<f64>, traces::View) {
         let Slot {
-            index,
             height,
             last,
             follow,
@@ -405,21 +445,13 @@ impl TunerApp {
             x: [b.min()[0], b.max()[0]],
             y: [b.min()[1], b.max()[1]],
             size: [frame.width() as f64, frame.height() as f64],
+            origin: [0.0, 0.0],
         };
-        let legend = self.legend(ui, def, frame);
-        self.draw_lines(ui, def, index, frame, &view, &legend);
-        let painter = ui.painter_at(frame);
-        for (pos, g) in legend.texts {
-            painter.galley(pos, g, ui.visuals().text_color());
-        }
         let hovered = resp
             .response
             .hover_pos()
             .filter(|p| frame.contains(*p))
             .map(|p| t.value_from_position(p).x);
-        if let (Some(ht), true) = (self.hover_time, hovered.is_some()) {
-            self.readout(ui, def, frame, &view, ht);
-        }
         let report = PlotReport {
             id: def.id,
             y_label: def.y_label.to_string(),
@@ -431,45 +463,40 @@ impl TunerApp {
             x_ticks: x_labels.into_inner(),
             auto_y: resp.inner.y,
         };
-        (report, hovered)
+        (report, hovered, view)
     }
 
-    /// Grid, rules and series of one plot, through our renderer.
+    /// Grid, rules, series and legend box of one plot, into the plot area's mesh (`area` in
+    /// points; the plot's `view` has its origin in it).
     fn draw_lines(
         &self,
-        ui: &egui::Ui,
+        mesh: &mut Mesh,
         def: &Def<'_>,
-        index: usize,
-        frame: Rect,
         view: &traces::View,
         legend: &Legend,
+        area: Rect,
     ) {
-        let Some(renderer) = &self.renderer else {
-            return;
-        };
-        let size = [frame.width(), frame.height()];
-        let mut mesh = Mesh::new([0.5 * size[0] as f64, 0.5 * size[1] as f64], 1.0);
         let ystep = ticks::step_for(view.y[0], view.y[1], view.size[1], MIN_LABEL_PX);
         for y in ticks::marks(view.y[0], view.y[1], ystep) {
             let c = if y == 0.0 { ZERO } else { GRID };
-            traces::hline(&mut mesh, view, y, 1.0, None, c);
+            traces::hline(mesh, view, y, 1.0, None, c);
         }
         let xstep = ticks::step_for(view.x[0], view.x[1], view.size[0], MIN_TIME_LABEL_PX);
         for x in ticks::marks(view.x[0], view.x[1], xstep) {
-            traces::vline(&mut mesh, view, x, 1.0, GRID);
+            traces::vline(mesh, view, x, 1.0, GRID);
         }
         for r in &def.rules {
-            traces::hline(&mut mesh, view, r.y, 1.0, Some((9.0, 6.0)), GREY);
+            traces::hline(mesh, view, r.y, 1.0, Some((9.0, 6.0)), GREY);
         }
         for tr in &def.traces {
             let w = if tr.style == Style::Thin { 1.0 } else { 1.5 };
-            traces::trace(&mut mesh, &tr.pts, |p| [p.x, p.y], view, w, tr.color);
+            traces::trace(mesh, &tr.pts, |p| [p.x, p.y], view, w, tr.color);
         }
         if let Some(ht) = self.hover_time {
-            traces::vline(&mut mesh, view, ht, 1.0, Color32::from_gray(90));
+            traces::vline(mesh, view, ht, 1.0, Color32::from_gray(90));
         }
         // The legend's box and swatches, over the lines (points from the area's bottom-left).
-        let local = |p: Pos2| [(p.x - frame.left()) as f64, (frame.bottom() - p.y) as f64];
+        let local = |p: Pos2| [(p.x - area.left()) as f64, (area.bottom() - p.y) as f64];
         if legend.rect.is_positive() {
             let r = legend.rect;
             mesh.rect(
@@ -487,15 +514,6 @@ impl TunerApp {
                 mesh.rect([a[0], a[1] - 1.0], [a[0] + 14.0, a[1] + 1.0], *color);
             }
         }
-        renderer.paint(
-            ui,
-            frame,
-            render::Callback {
-                layer: Layer::plot(index),
-                uniforms: mesh.uniforms(size),
-                vertices: Arc::new(mesh.vertices),
-            },
-        );
     }
 
     /// The plot's legend, one line at the top of its data area: its box and swatches go into

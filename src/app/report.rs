@@ -47,6 +47,10 @@ pub struct Report {
     pub narrow: bool,
     /// The drawer is open (narrow layout).
     pub drawer_open: bool,
+    /// The help overlay is shown.
+    pub help: bool,
+    /// The shortcut sheet is shown.
+    pub shortcuts: bool,
 }
 
 impl Default for Report {
@@ -59,6 +63,8 @@ impl Default for Report {
             pixels_per_point: 1.0,
             narrow: false,
             drawer_open: false,
+            help: false,
+            shortcuts: false,
         }
     }
 }
@@ -86,6 +92,8 @@ impl Report {
             "pixels_per_point": self.pixels_per_point,
             "narrow": self.narrow,
             "drawer_open": self.drawer_open,
+            "help": self.help,
+            "shortcuts": self.shortcuts,
             "regions": self.regions.iter().map(|(k, v)| (k.to_string(), r(v))).collect::<serde_json::Map<_, _>>(),
             "params": self.params.iter().map(|(k, (s, v))| (k.to_string(), serde_json::json!({"slider": r(s), "value": r(v)}))).collect::<serde_json::Map<_, _>>(),
             "plots": self.plots.iter().map(|p| serde_json::json!({

@@ -123,9 +123,9 @@ impl TunerApp {
             .map(|v| format!("{v:.3} m/s"))
             .unwrap_or_else(|| "  —      ".into());
         let rate = if self.driver.playing {
-            format!("{:5.2}× real time", self.driver.achieved)
+            format!("{:5.2}×", self.driver.achieved)
         } else {
-            "paused          ".into()
+            "paused".into()
         };
         let compact = ui.available_width() < 900.0;
         ui.horizontal_centered(|ui| {
@@ -134,7 +134,7 @@ impl TunerApp {
                 format!("t {:7.2} s · {:3} steps · {rate}", w.time(), w.metrics.touchdowns)
             } else {
                 format!(
-                    "t = {:8.3} s · steps {:4} · MSM speed {last_msm} · {rate} · {:5.1} ms/frame · {}",
+                    "t {:8.3} s · {:4} steps · MSM {last_msm} · {rate} · {:5.1} ms · {}",
                     w.time(),
                     w.metrics.touchdowns,
                     self.stats.frame_ms,

@@ -21,16 +21,26 @@ pub struct View {
     pub y: [f64; 2],
     /// Data area, points.
     pub size: [f64; 2],
+    /// Where the data area's bottom-left corner is in the mesh, points. Several plots can share
+    /// one mesh (one draw): everything is clipped to its own area here, not by the viewport.
+    pub origin: [f64; 2],
 }
 
 impl View {
+    /// Time → points from the area's left edge (not clipped).
     fn px(&self, x: f64) -> f64 {
         (x - self.x[0]) / (self.x[1] - self.x[0]) * self.size[0]
     }
+    /// Value → points from the area's bottom, clipped to the area.
     fn py(&self, y: f64) -> f64 {
-        // Far-off values are held a little outside the area (the viewport clips them).
-        ((y - self.y[0]) / (self.y[1] - self.y[0]) * self.size[1])
-            .clamp(-self.size[1], 2.0 * self.size[1])
+        ((y - self.y[0]) / (self.y[1] - self.y[0]) * self.size[1]).clamp(0.0, self.size[1])
+    }
+    /// A point of the area (in its points) into the mesh.
+    fn at(&self, p: [f64; 2]) -> [f64; 2] {
+        [
+            self.origin[0] + p[0].clamp(0.0, self.size[0]),
+            self.origin[1] + p[1],
+        ]
     }
     fn valid(&self) -> bool {
         self.x[1] > self.x[0] && self.y[1] > self.y[0] && self.size[0] > 0.0 && self.size[1] > 0.0
@@ -69,21 +79,24 @@ pub fn trace<P>(
                 continue;
             }
             let q = [view.px(t), view.py(y)];
-            match prev {
-                Some(a) => {
-                    mesh.line(a, q, width, color);
+            if let Some(a) = prev {
+                if let Some((a, b)) = clip_x(a, q, view.size[0]) {
+                    let (a, b) = (view.at(a), view.at(b));
+                    mesh.line(a, b, width, color);
                     // A square cap hides the gap at the joint.
                     mesh.rect(
-                        [q[0] - half, q[1] - half],
-                        [q[0] + half, q[1] + half],
+                        [b[0] - half, b[1] - half],
+                        [b[0] + half, b[1] + half],
                         color,
                     );
                 }
-                None => mesh.rect(
-                    [q[0] - half, q[1] - half],
-                    [q[0] + half, q[1] + half],
+            } else if (0.0..=view.size[0]).contains(&q[0]) {
+                let c = view.at(q);
+                mesh.rect(
+                    [c[0] - half, c[1] - half],
+                    [c[0] + half, c[1] + half],
                     color,
-                ),
+                );
             }
             prev = Some(q);
         }
@@ -104,7 +117,7 @@ pub fn trace<P>(
         let v = view.py(y);
         if c != col {
             if col != i64::MIN {
-                ribbon.push(mesh, col as f64 + 0.5, lo, hi);
+                ribbon.push(mesh, view, col as f64 + 0.5, lo, hi);
             }
             col = c;
             lo = last.map_or(v, |l| l.min(v));
@@ -115,9 +128,31 @@ pub fn trace<P>(
         last = Some(v);
     }
     if col != i64::MIN {
-        ribbon.push(mesh, col as f64 + 0.5, lo, hi);
+        ribbon.push(mesh, view, col as f64 + 0.5, lo, hi);
     }
-    ribbon.finish(mesh);
+    ribbon.finish(mesh, view);
+}
+
+/// The part of segment `a`–`b` with 0 ≤ x ≤ `w`, if any.
+fn clip_x(a: [f64; 2], b: [f64; 2], w: f64) -> Option<([f64; 2], [f64; 2])> {
+    let (mut a, mut b) = (a, b);
+    if a[0] > b[0] {
+        std::mem::swap(&mut a, &mut b);
+    }
+    if b[0] < 0.0 || a[0] > w {
+        return None;
+    }
+    let lerp = |p: [f64; 2], q: [f64; 2], x: f64| {
+        let t = if q[0] != p[0] {
+            (x - p[0]) / (q[0] - p[0])
+        } else {
+            0.0
+        };
+        [x, p[1] + t * (q[1] - p[1])]
+    };
+    let a2 = if a[0] < 0.0 { lerp(a, b, 0.0) } else { a };
+    let b2 = if b[0] > w { lerp(a, b, w) } else { b };
+    Some((a2, b2))
 }
 
 /// How far (points) a merged ribbon may stray from the columns it stands for.
@@ -152,7 +187,7 @@ impl Ribbon {
         }
     }
 
-    fn push(&mut self, mesh: &mut Mesh, x: f64, lo: f64, hi: f64) {
+    fn push(&mut self, mesh: &mut Mesh, view: &View, x: f64, lo: f64, hi: f64) {
         let Some(a) = self.anchor else {
             self.anchor = Some([x, lo, hi]);
             return;
@@ -174,12 +209,12 @@ impl Ribbon {
             return;
         }
         // The stretch ends at the last column it could take; the next one starts there.
-        self.flush(mesh);
-        self.push(mesh, x, lo, hi);
+        self.flush(mesh, view);
+        self.push(mesh, view, x, lo, hi);
     }
 
     /// Draws the stretch so far and starts the next one at its end.
-    fn flush(&mut self, mesh: &mut Mesh) {
+    fn flush(&mut self, mesh: &mut Mesh, view: &View) {
         let (Some(a), Some(e)) = (self.anchor, self.end) else {
             return;
         };
@@ -191,11 +226,13 @@ impl Ribbon {
             a[2] + mid(self.hi_slopes) * dx,
         ];
         let h = self.half;
+        let ymax = view.size[1];
+        let edge = |x: f64, y: f64| view.at([x, y.clamp(0.0, ymax)]);
         mesh.quad_between(
-            [a[0], a[1] - h],
-            [a[0], a[2] + h],
-            [b[0], b[1] - h],
-            [b[0], b[2] + h],
+            edge(a[0], a[1] - h),
+            edge(a[0], a[2] + h),
+            edge(b[0], b[1] - h),
+            edge(b[0], b[2] + h),
             self.color,
         );
         self.anchor = Some(b);
@@ -204,13 +241,18 @@ impl Ribbon {
         self.hi_slopes = [f64::NEG_INFINITY, f64::INFINITY];
     }
 
-    fn finish(&mut self, mesh: &mut Mesh) {
+    fn finish(&mut self, mesh: &mut Mesh, view: &View) {
         match (self.anchor, self.end) {
-            (Some(_), Some(_)) => self.flush(mesh),
+            (Some(_), Some(_)) => self.flush(mesh, view),
             (Some(a), None) => {
                 // A single column: a bar.
                 let h = self.half;
-                mesh.rect([a[0] - h, a[1] - h], [a[0] + h, a[2] + h], self.color);
+                let ymax = view.size[1];
+                mesh.rect(
+                    view.at([a[0] - h, (a[1] - h).clamp(0.0, ymax)]),
+                    view.at([a[0] + h, (a[2] + h).clamp(0.0, ymax)]),
+                    self.color,
+                );
             }
             _ => {}
         }
@@ -232,12 +274,16 @@ pub fn hline(
     let py = view.py(y);
     let half = 0.5 * width;
     match dash {
-        None => mesh.rect([0.0, py - half], [view.size[0], py + half], color),
+        None => mesh.rect(
+            view.at([0.0, py - half]),
+            view.at([view.size[0], py + half]),
+            color,
+        ),
         Some((d, g)) => {
             let mut x = 0.0;
             while x < view.size[0] {
                 let e = (x + d).min(view.size[0]);
-                mesh.rect([x, py - half], [e, py + half], color);
+                mesh.rect(view.at([x, py - half]), view.at([e, py + half]), color);
                 x += d + g;
             }
         }
@@ -251,7 +297,11 @@ pub fn vline(mesh: &mut Mesh, view: &View, x: f64, width: f64, color: Color32) {
     }
     let px = view.px(x);
     let half = 0.5 * width;
-    mesh.rect([px - half, 0.0], [px + half, view.size[1]], color);
+    mesh.rect(
+        view.at([px - half, 0.0]),
+        view.at([px + half, view.size[1]]),
+        color,
+    );
 }
 
 #[cfg(test)]
@@ -263,6 +313,7 @@ mod tests {
             x: [0.0, n as f64],
             y: [-1.0, 1.0],
             size: [100.0, 50.0],
+            origin: [0.0, 0.0],
         }
     }
 

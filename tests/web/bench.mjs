@@ -13,6 +13,9 @@
 // performance.now() / Δ frames in the page). The figure that counts is the ratio tuner /
 // reference of each round: absolute times on a shared machine move with its load, the ratio of
 // two pages measured back to back much less. The spread over the rounds is printed with it.
+// Next to wall time, the CPU time Chromium's GPU process (where SwiftShader rasterises) and the
+// page's renderer process spent per frame, read from /proc (Linux; omitted elsewhere): the
+// attribution of a frame's cost, and steadier than wall time on a loaded machine.
 // Then (unless `--speeds none`) the highest simulation speed x at which the app keeps up:
 // achieved_speed ≥ 0.95·x and frame_ms ≤ 16.7.
 //
@@ -82,25 +85,74 @@ try {
 }
 </script></body></html>`;
 
+/** CPU ms used so far by this script's Chromium processes, by process type (Linux /proc). */
+function chromiumCpu() {
+  const out = {};
+  let procs;
+  try {
+    procs = fs.readdirSync('/proc').filter((d) => /^\d+$/.test(d));
+  } catch {
+    return null;
+  }
+  const tick = 10; // ms per clock tick (USER_HZ = 100 on Linux)
+  const info = new Map();
+  for (const d of procs) {
+    try {
+      const st = fs.readFileSync(`/proc/${d}/stat`, 'utf8');
+      const rest = st.slice(st.lastIndexOf(')') + 2).split(' ');
+      const cmd = fs.readFileSync(`/proc/${d}/cmdline`, 'utf8');
+      info.set(Number(d), { ppid: Number(rest[1]), ms: (Number(rest[11]) + Number(rest[12])) * tick, cmd });
+    } catch {
+      // gone meanwhile
+    }
+  }
+  const mine = new Set([process.pid]);
+  for (let grew = true; grew; ) {
+    grew = false;
+    for (const [pid, p] of info) {
+      if (!mine.has(pid) && mine.has(p.ppid)) {
+        mine.add(pid);
+        grew = true;
+      }
+    }
+  }
+  for (const pid of mine) {
+    const p = info.get(pid);
+    if (!p || pid === process.pid) continue;
+    const type = (p.cmd.match(/--type=([a-z-]+)/) || [null, 'browser'])[1];
+    out[type] = (out[type] || 0) + p.ms;
+  }
+  return out;
+}
+
+const cpuDelta = (a, b, frames) =>
+  a && b
+    ? { gpu_ms_per_frame: ((b['gpu-process'] || 0) - (a['gpu-process'] || 0)) / Math.max(1, frames),
+        renderer_ms_per_frame: ((b.renderer || 0) - (a.renderer || 0)) / Math.max(1, frames) }
+    : { gpu_ms_per_frame: NaN, renderer_ms_per_frame: NaN };
+
 const state = async (page) => JSON.parse(await page.evaluate(() => window.biped.state()));
 const median = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
   return s.length % 2 ? s[(s.length - 1) / 2] : 0.5 * (s[s.length / 2 - 1] + s[s.length / 2]);
 };
 
-/** Wall ms per frame over SECS, from a page function returning the frame count. */
+/** Wall ms per frame over SECS, from a page function returning the frame count; and CPU. */
 async function wallPerFrame(page, frames, secs) {
   const read = () => page.evaluate((f) => ({ t: performance.now(), n: new Function(`return ${f}`)() }), frames);
   const a = await read();
+  const ca = chromiumCpu();
   await sleep(secs * 1000);
   const b = await read();
-  return (b.t - a.t) / Math.max(1, b.n - a.n);
+  const cb = chromiumCpu();
+  return { wall_ms_per_frame: (b.t - a.t) / Math.max(1, b.n - a.n), ...cpuDelta(ca, cb, b.n - a.n) };
 }
 
 /** Samples the app's state every 250 ms for SECONDS; returns means and the wall time per frame. */
 async function measure(page, secs) {
   const s0 = await state(page);
   const p0 = await page.evaluate(() => performance.now());
+  const c0 = chromiumCpu();
   const samples = [];
   const w0 = Date.now();
   while (Date.now() - w0 < secs * 1000) {
@@ -108,6 +160,7 @@ async function measure(page, secs) {
     samples.push(await state(page));
   }
   const p1 = await page.evaluate(() => performance.now());
+  const c1 = chromiumCpu();
   const s1 = samples[samples.length - 1];
   const wall = (p1 - p0) / 1000;
   const mean = (k) => samples.reduce((a, s) => a + s[k], 0) / samples.length;
@@ -115,6 +168,7 @@ async function measure(page, secs) {
     frame_ms: mean('frame_ms'),
     update_ms: mean('update_ms'),
     wall_ms_per_frame: (wall * 1000) / Math.max(1, s1.frames - s0.frames),
+    ...cpuDelta(c0, c1, s1.frames - s0.frames),
     achieved_speed: mean('achieved_speed'),
     sim_per_wall: (s1.time_s - s0.time_s) / wall,
     lagging: samples.some((s) => s.lagging),
@@ -168,11 +222,19 @@ async function bench(url, backend) {
       await sleep(1500);
       const noPlots = await measure(page, seconds);
       await page.close();
-      const round = { reference_ms: ref, app, noPlots, ratio: app.wall_ms_per_frame / ref };
+      const round = {
+        reference_ms: ref.wall_ms_per_frame,
+        reference: ref,
+        app,
+        noPlots,
+        ratio: app.wall_ms_per_frame / ref.wall_ms_per_frame,
+        gpu_ratio: app.gpu_ms_per_frame / ref.gpu_ms_per_frame,
+      };
       rounds.push(round);
       process.stderr.write(
-        `  ${backend} round ${i + 1}: reference ${ref.toFixed(1)} ms/frame, tuner ${app.wall_ms_per_frame.toFixed(1)} ms/frame` +
-          ` (plots hidden ${noPlots.wall_ms_per_frame.toFixed(1)}, update ${app.update_ms.toFixed(1)} ms): ratio ${round.ratio.toFixed(2)}\n`,
+        `  ${backend} round ${i + 1}: reference ${ref.wall_ms_per_frame.toFixed(1)} ms/frame (GPU process ${ref.gpu_ms_per_frame.toFixed(1)}),` +
+          ` tuner ${app.wall_ms_per_frame.toFixed(1)} ms/frame (GPU process ${app.gpu_ms_per_frame.toFixed(1)}; plots hidden` +
+          ` ${noPlots.wall_ms_per_frame.toFixed(1)}, update ${app.update_ms.toFixed(1)} ms): ratio ${round.ratio.toFixed(2)}\n`,
       );
     }
     const perSpeed = [];
@@ -224,12 +286,19 @@ for (const r of results) {
   const hidden = r.rounds.map((x) => x.noPlots.wall_ms_per_frame);
   const upd = r.rounds.map((x) => x.app.update_ms);
   const ratio = r.rounds.map((x) => x.ratio);
+  const gpuRef = r.rounds.map((x) => x.reference.gpu_ms_per_frame);
+  const gpuApp = r.rounds.map((x) => x.app.gpu_ms_per_frame);
+  const gpuRatio = r.rounds.map((x) => x.gpu_ratio);
   console.log(`${r.backend} (${r.size}, ${r.rounds.length} rounds, ${seconds} s each):`);
   console.log(`  reference page (clear the canvas each frame): ${spread(ref)} ms/frame`);
   console.log(`  tuner at 1×, plots shown:                     ${spread(app)} ms/frame`);
   console.log(`  tuner at 1×, plots hidden:                    ${spread(hidden)} ms/frame`);
   console.log(`  the app's own update (simulation, layout):    ${spread(upd)} ms`);
   console.log(`  ratio tuner (plots shown) / reference:        ${spread(ratio, 2)}`);
+  if (gpuRef.every(Number.isFinite)) {
+    console.log(`  GPU process CPU per frame, reference / tuner: ${spread(gpuRef)} / ${spread(gpuApp)} ms`);
+    console.log(`  ratio of GPU process CPU per frame:          ${spread(gpuRatio, 2)}`);
+  }
   if (speeds.length) {
     console.log(`  max speed, achieved ≥ 0.95·x and frame_ms ≤ ${FRAME_BUDGET_MS} ms: ${sp(r.maxSpeed)}`);
     console.log(`  max speed, achieved ≥ 0.95·x (any frame time):   ${sp(r.maxSpeedKeepingUp)}`);

@@ -273,3 +273,43 @@ export function changedPixels(a, b, rect) {
   }
   return n;
 }
+
+// --- Pages of the app -----------------------------------------------------------------------
+
+/**
+ * A fresh context and page at SERVER_URL (with HASH) of the given VIEWPORT and device scale,
+ * recording every error it reports.
+ */
+export async function openApp(browser, serverUrl, hash = '', { viewport = { width: 1280, height: 800 }, scale = 1 } = {}) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(`console.error: ${m.text()}`);
+  });
+  page.on('pageerror', (e) => errors.push(`uncaught: ${e.message}`));
+  page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} (${r.failure()?.errorText})`));
+  await page.goto(serverUrl + (hash ? `#${hash}` : ''), { waitUntil: 'load' });
+  return { page, context, errors };
+}
+
+/** The app's state (window.biped.state(), parsed). */
+export const appState = async (page) => JSON.parse(await page.evaluate(() => window.biped.state()));
+
+/** What the app's last frame drew (window.biped.layout()). */
+export const appLayout = (page) => page.evaluate(() => window.biped.layout());
+
+/** Waits until FN (run in the page) is true; on timeout says what the app's state was. */
+export async function waitFor(page, fn, arg, what, timeout = 150_000) {
+  try {
+    await page.waitForFunction(fn, arg, { timeout, polling: 250 });
+  } catch (e) {
+    let s = '(no state)';
+    try {
+      s = await page.evaluate(() => window.biped.state());
+    } catch {
+      // the page is gone
+    }
+    throw new Error(`timed out waiting for ${what}: ${e.message.split('\n')[0]}\nstate: ${s}`);
+  }
+}
