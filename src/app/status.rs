@@ -128,6 +128,7 @@ impl TunerApp {
             "paused".into()
         };
         let compact = ui.available_width() < 900.0;
+        ui.set_max_width(ui.available_width());
         ui.horizontal_centered(|ui| {
             ui.spacing_mut().item_spacing.x = 6.0;
             let figures = if compact {
@@ -178,7 +179,7 @@ impl TunerApp {
             };
             let r = ui
                 .add_sized(
-                    [ui.available_width(), HEIGHT - 4.0],
+                    [(ui.available_width() - 2.0).max(0.0), HEIGHT - 4.0],
                     egui::Label::new(RichText::new(text).color(color)).truncate(),
                 )
                 .on_hover_text(self.messages.hover_list());

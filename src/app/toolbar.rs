@@ -17,8 +17,9 @@ impl TunerApp {
                 } else {
                     "☰ Parameters"
                 };
+                // Fixed widths for labels that change: the toolbar wraps the same in every state.
                 if ui
-                    .button(label)
+                    .add_sized([112.0, 20.0], egui::Button::new(label))
                     .on_hover_text("Show or hide the parameters (M)")
                     .clicked()
                 {
@@ -42,7 +43,11 @@ impl TunerApp {
             } else {
                 "▶ Play"
             };
-            if ui.button(play).on_hover_text("Space").clicked() {
+            if ui
+                .add_sized([64.0, 20.0], egui::Button::new(play))
+                .on_hover_text("Space")
+                .clicked()
+            {
                 self.driver.playing = !self.driver.playing;
             }
             if ui

@@ -79,6 +79,22 @@ function checkPlots(lay, size, when) {
   }
 }
 
+/** Asserts two geometries are equal, naming what moved. */
+function sameGeometry(got, want, what) {
+  const moved = [];
+  for (const k of new Set([...Object.keys(want.regions), ...Object.keys(got.regions)])) {
+    if (JSON.stringify(got.regions[k]) !== JSON.stringify(want.regions[k])) {
+      moved.push(`${k}: ${JSON.stringify(want.regions[k])} → ${JSON.stringify(got.regions[k])}`);
+    }
+  }
+  for (let i = 0; i < Math.max(got.plots.length, want.plots.length); i++) {
+    if (JSON.stringify(got.plots[i]) !== JSON.stringify(want.plots[i])) {
+      moved.push(`plot ${i}: ${JSON.stringify(want.plots[i])} → ${JSON.stringify(got.plots[i])}`);
+    }
+  }
+  assert.deepEqual(moved, [], `${what}:\n${moved.join('\n')}`);
+}
+
 /** The regions and plot rectangles, for before/after comparisons ("message" excluded). */
 function geometry(lay) {
   const regions = { ...lay.regions };
@@ -138,7 +154,7 @@ for (const backend of BACKENDS) {
         await page.keyboard.type('50');
         await sleep(600);
         const editing = geometry(await appLayout(page));
-        assert.deepEqual(editing, before, 'the layout moved while a value was typed');
+        sameGeometry(editing, before, 'the layout moved while a value was typed');
         await page.keyboard.press('Enter');
         await waitFor(page, () => /(^|&)kv=10(&|$)/.test(JSON.parse(window.biped.state()).preset), null, 'K_v clamped to 10');
         const s = await appState(page);
@@ -147,7 +163,7 @@ for (const backend of BACKENDS) {
         assert.match(notice.text, /set to 10/);
         await sleep(300);
         const after1 = geometry(await appLayout(page));
-        assert.deepEqual(after1, before, 'the layout moved when the message came');
+        sameGeometry(after1, before, 'the layout moved when the message came');
         fs.writeFileSync(path.join(ARTIFACTS, `tuner-${tag}-clamped.png`), await page.screenshot());
         checkPlots(await appLayout(page), size, 'after the typed edit');
 
