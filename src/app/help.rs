@@ -6,19 +6,31 @@ use super::keys::SHORTCUTS;
 use super::TunerApp;
 use eframe::egui::{self, Align2, Color32, FontId, Pos2, Rect, RichText, Stroke};
 
+/// Where a region's note goes.
+#[derive(Clone, Copy)]
+enum Place {
+    /// Inside, top left.
+    Inside,
+    /// Inside, at the bottom (over the region's empty end).
+    InsideBottom,
+    /// Just below the region (a thin one: the toolbar).
+    Below,
+    /// Just above the region, at its right end (the status line).
+    Above,
+}
+
 /// What each region is, for the overlay.
-const REGIONS: &[(&str, &str)] = &[
-    ("toolbar", "Toolbar: built-in presets, play / pause (Space), one control sample (→), restart (R), simulation speed, undo / redo of edits (Ctrl+Z / Ctrl+Shift+Z), the share link, the trace as CSV, plots on / off (P)."),
-    ("params", "Parameters of the run, grouped by the paper's sections. Drag a slider (Shift: ten times finer), or click it and use ← →; ▲ under a slider marks the paper preset's value, ↺ returns to this preset's default. A typed value outside the valid range is clamped and the status line says so."),
-    ("legend", "What the colours in the scene mean."),
-    ("phase", "Phase plane of the hip's horizontal motion relative to the support foot (Fig. 5): position against speed over the last 3 s, newest darkest; the red dot is now."),
-    ("status", "Status line: simulated time, steps, the hip speed at the last middle support moment (MSM), speed against real time, frame time and renderer. Indicators: slower (cannot keep up), reset pending, edited. Messages on the right; hover for the recent ones."),
+const REGIONS: &[(&str, Place, &str)] = &[
+    ("toolbar", Place::Below, "Toolbar: built-in presets, play / pause (Space), one control sample (→), restart (R), simulation speed, undo / redo of edits (Ctrl+Z / Ctrl+Shift+Z), the share link, the trace as CSV, plots on / off (P)."),
+    ("params", Place::InsideBottom, "Parameters of the run, grouped by the paper's sections. Drag a slider (Shift: ten times finer), or click it and use ← →; ▲ under a slider marks the paper preset's value, ↺ returns to this preset's default. A typed value outside the valid range is clamped and the status line says so."),
+    ("phase", Place::Inside, "Phase plane of the hip's horizontal motion relative to the support foot (Fig. 5): position against speed over the last 3 s, newest darkest; the red dot is now."),
+    ("status", Place::Above, "Status line: simulated time, steps, the hip speed at the last middle support moment (MSM), speed against real time, frame time and renderer. Indicators: slower (cannot keep up), reset pending, edited. Messages on the right; hover for the recent ones."),
 ];
 
 /// What each plot shows.
 const PLOTS: &[(&str, &str)] = &[
     ("torso", "Torso angle θtor; the sliding-mode law of eq. 20 keeps it at θtor^des."),
-    ("hip", "Hip height above the support foot and its set point y_hip^des (dashed red: eq. 23's target)."),
+    ("hip", "Hip height above the support foot and its set point y_hip^des (thin red: the target of eq. 23)."),
     ("fy", "Vertical force on the support foot, the desired force of eq. 23 and its clip (dashed)."),
     ("fx", "Horizontal force on the support foot and the friction bounds ±μF_y: outside them the foot slips."),
     ("tau", "Joint torques of both legs and the actuator limit ±τ_max (dashed)."),
@@ -40,9 +52,9 @@ impl TunerApp {
             .interactable(false)
             .show(&ctx, |ui| {
                 let painter = ui.painter();
-                for (name, text) in REGIONS {
+                for (name, place, text) in REGIONS {
                     if let Some(r) = self.report.regions.get(name) {
-                        callout(painter, *r, text, screen);
+                        callout(painter, *r, text, screen, *place);
                     }
                 }
                 for p in &self.report.plots {
@@ -51,7 +63,7 @@ impl TunerApp {
                             Pos2::new(p.frame.center().x - 0.1 * p.frame.width(), p.frame.top()),
                             p.frame.max,
                         );
-                        callout(painter, r, text, screen);
+                        callout(painter, r, text, screen, Place::Inside);
                     }
                 }
                 if let Some(scene) = self.report.regions.get("scene").copied() {
@@ -92,7 +104,7 @@ impl TunerApp {
             });
         egui::Area::new(egui::Id::unique("help close"))
             .order(egui::Order::Tooltip)
-            .anchor(Align2::CENTER_TOP, egui::vec2(0.0, 40.0))
+            .anchor(Align2::LEFT_BOTTOM, egui::vec2(12.0, -110.0))
             .show(&ctx, |ui| {
                 egui::Frame::popup(ui.style()).show(ui, |ui| {
                     ui.horizontal(|ui| {
@@ -140,12 +152,17 @@ impl TunerApp {
     }
 }
 
-/// A box with `text` inside region `r`, near its top-left, kept on screen.
-fn callout(painter: &egui::Painter, r: Rect, text: &str, screen: Rect) {
+/// A box with `text` for region `r`, placed as `place` says, kept on screen.
+fn callout(painter: &egui::Painter, r: Rect, text: &str, screen: Rect, place: Place) {
     let width = (r.width() - 16.0).clamp(140.0, 380.0);
     let g = painter.layout(text.to_string(), FontId::proportional(12.0), INK, width);
     let size = g.size() + egui::vec2(12.0, 8.0);
-    let mut min = r.min + egui::vec2(8.0, 8.0);
+    let mut min = match place {
+        Place::Inside => r.min + egui::vec2(8.0, 8.0),
+        Place::InsideBottom => Pos2::new(r.left() + 8.0, r.bottom() - size.y - 8.0),
+        Place::Below => Pos2::new(r.center().x - 0.5 * size.x, r.bottom() + 4.0),
+        Place::Above => Pos2::new(r.right() - size.x - 8.0, r.top() - size.y - 4.0),
+    };
     min.x = min
         .x
         .min(screen.right() - size.x - 4.0)
