@@ -8,6 +8,7 @@
 //! (help overlay and shortcut sheet), [`keys`] (the shortcuts). [`report`] is what the page's
 //! JS API and the browser tests read back of what was drawn.
 
+pub mod download;
 pub mod driver;
 pub mod export;
 pub mod help;
@@ -18,6 +19,7 @@ pub mod panel;
 pub mod plots;
 pub mod recording;
 pub mod report;
+pub mod robustness;
 pub mod scene;
 pub mod slider;
 pub mod status;
@@ -29,7 +31,7 @@ pub mod url;
 mod layout_tests;
 
 use crate::render::Renderer;
-use biped_core::preset::{builtin, fragment, link, parse_link, Notice, PARAMS};
+use biped_core::preset::{builtin, fragment, link, map_part, parse_link, Notice, MAP_KEY, PARAMS};
 use driver::Driver;
 use eframe::egui::{self, Color32};
 use std::collections::BTreeMap;
@@ -77,6 +79,9 @@ pub struct TunerApp {
     pub view: layout::View,
     /// What the last frame drew, for the JS API and the tests.
     pub report: report::Report,
+    /// The Robustness view (its own window).
+    pub map: robustness::Robustness,
+    started: Instant,
     url: url::UrlSync,
     force_entry: bool,
     renderer: Option<Renderer>,
@@ -109,7 +114,7 @@ impl TunerApp {
         )
     }
 
-    fn with(mut url: url::UrlSync, backend: String, renderer: Option<Renderer>) -> Self {
+    fn with(url: url::UrlSync, backend: String, renderer: Option<Renderer>) -> Self {
         let frag = url.shown().to_string();
         let (preset, mut notices) = if frag.is_empty() {
             (builtin("paper").expect("built-in preset"), Vec::new())
@@ -124,20 +129,23 @@ impl TunerApp {
             });
             Driver::new(builtin("paper").expect("built-in preset")).expect("paper starts")
         });
-        let applied = fragment(&driver.preset);
-        let pasted = (!notices.is_empty()).then(|| frag.clone());
-        if pasted.is_some() {
-            url.applied(&applied);
-        } else {
-            url.replace(&applied);
+        let mut map = robustness::Robustness::default();
+        if let Some(m) = map_part(&frag) {
+            if let Err(e) = map.from_link(&m) {
+                notices.push(Notice {
+                    key: MAP_KEY.into(),
+                    message: e,
+                });
+            }
         }
+        let pasted = (!notices.is_empty()).then(|| frag.clone());
         let camera_x = driver
             .walker
             .sim
             .data
             .pose
             .point(&driver.walker.sim.model.hip)[0];
-        Self {
+        let mut app = Self {
             driver,
             notices,
             pasted,
@@ -147,6 +155,8 @@ impl TunerApp {
             messages: status::Messages::default(),
             view: layout::View::default(),
             report: report::Report::default(),
+            map,
+            started: Instant::now(),
             url,
             force_entry: false,
             renderer,
@@ -159,7 +169,46 @@ impl TunerApp {
             slider_focused: false,
             hover_time: None,
             scene_points: scene::ScenePoints::default(),
+        };
+        let applied = app.full_fragment();
+        if app.pasted.is_some() {
+            app.url.applied(&applied);
+        } else {
+            app.url.replace(&applied);
         }
+        app
+    }
+
+    /// The fragment of what is shown: the preset, and the map's settings when it is open.
+    pub fn full_fragment(&self) -> String {
+        let mut f = fragment(&self.driver.preset);
+        if let Some(m) = self.map.link_part() {
+            f.push_str(&format!("&{MAP_KEY}={m}"));
+        }
+        f
+    }
+
+    /// Opens cell `c` of the map in the main view: its first run's link (with the map's
+    /// duration as stop time), the map staying as it is.
+    pub fn open_map_cell(&mut self, c: usize) -> Result<(), String> {
+        let link = self
+            .map
+            .cell_link(c)
+            .ok_or_else(|| format!("map: no cell {c}"))?;
+        let parsed = parse_link(&link);
+        self.notices = parsed.notices;
+        self.driver.load(parsed.preset);
+        if let Some(e) = self.driver.error.take() {
+            return Err(format!("map: cell {c} cannot start: {e}"));
+        }
+        self.driver.playing = true;
+        self.force_entry = true;
+        Ok(())
+    }
+
+    /// Seconds since the app started, for the map's bookkeeping.
+    pub fn now_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
     }
 
     /// Opens a share link or fragment (the JS API): the valid part is applied and started,
@@ -181,6 +230,17 @@ impl TunerApp {
                 message: format!("the link's preset cannot start: {e}; kept the previous one"),
             });
         }
+        match map_part(text) {
+            Some(m) => {
+                if let Err(e) = self.map.from_link(&m) {
+                    self.notices.push(Notice {
+                        key: MAP_KEY.into(),
+                        message: e,
+                    });
+                }
+            }
+            None => self.map.open = false,
+        }
         self.pasted = (!self.notices.is_empty()).then(|| text.to_string());
     }
 
@@ -189,7 +249,7 @@ impl TunerApp {
     /// otherwise it shows what was applied.
     fn open_navigated(&mut self, frag: &str) {
         self.load_link(frag);
-        let applied = fragment(&self.driver.preset);
+        let applied = self.full_fragment();
         if self.notices.is_empty() {
             self.url.replace(&applied);
         } else {
@@ -205,7 +265,8 @@ impl TunerApp {
             return;
         };
         let parsed = parse_link(&frag);
-        if parsed.notices.is_empty() && parsed.preset.base == self.driver.preset.base {
+        let same_map = map_part(&frag) == self.map.link_part();
+        if same_map && parsed.notices.is_empty() && parsed.preset.base == self.driver.preset.base {
             let mut candidate = self.driver.preset.clone();
             for p in PARAMS.iter().filter(|p| p.live) {
                 let _ = candidate.assign(p, p.get(&parsed.preset));
@@ -254,7 +315,11 @@ impl TunerApp {
 
     /// The share link of the current preset.
     pub fn link(&self) -> String {
-        link(&url::base_url(), &self.driver.preset)
+        let l = link(&url::base_url(), &self.driver.preset);
+        match self.map.link_part() {
+            Some(m) => format!("{l}&{MAP_KEY}={m}"),
+            None => l,
+        }
     }
 
     /// Starts "Download CSV" (formatted over the next frames; the status line says when done).
@@ -380,6 +445,25 @@ impl TunerApp {
         }
     }
 
+    /// The Robustness view's frame: follow the preset, draw its window, open a clicked cell.
+    fn robustness(&mut self, ui: &egui::Ui, now_s: f64) {
+        self.map.tick(now_s, &self.driver.preset);
+        if let Some(results) = self.map.window(ui.ctx(), &self.driver.preset) {
+            let fp = self.map.fingerprint().unwrap_or_default();
+            let msg = download::save_results(&fp, &results);
+            self.messages.info(msg);
+        }
+        if let Some(c) = self.map.open_request.take() {
+            if let Err(e) = self.open_map_cell(c) {
+                self.messages.warn(e);
+            }
+        }
+        if self.map.running() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(100));
+        }
+    }
+
     /// Frame statistics: exponential averages of the frame interval and of the update's cost.
     fn update_stats(&mut self, update_ms: f64) {
         self.stats.frames += 1;
@@ -402,9 +486,11 @@ impl TunerApp {
         self.keyboard(ui);
         self.simulate();
         self.export_step(ui.ctx());
+        let map_now = self.now_s();
         let changes = self.layout(ui);
         self.apply_changes(&changes);
-        let frag = fragment(&self.driver.preset);
+        self.robustness(ui, map_now);
+        let frag = self.full_fragment();
         self.url.publish(
             &frag,
             now_s,
