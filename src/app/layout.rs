@@ -108,9 +108,21 @@ impl View {
     }
 }
 
-/// The app's look: the background under every panel is the clear colour.
+/// The app's look: the background under every panel is the clear colour; widgets have small
+/// corner radii (egui draws a corner of radius 2 with 3 vertices, of 4–6 with 5–9, each doubled
+/// by anti-aliasing: in software rendering the triangles of ~60 rounded widgets add up).
 pub fn style(ctx: &egui::Context) {
     ctx.global_style_mut(|s| {
+        let w = &mut s.visuals.widgets;
+        for state in [
+            &mut w.noninteractive,
+            &mut w.inactive,
+            &mut w.hovered,
+            &mut w.active,
+            &mut w.open,
+        ] {
+            state.corner_radius = egui::CornerRadius::same(2);
+        }
         s.visuals.panel_fill = BACKGROUND;
         s.visuals.window_fill = Color32::from_rgb(252, 253, 255);
         s.visuals.extreme_bg_color = Color32::from_rgb(252, 253, 255);
