@@ -24,6 +24,7 @@ const PINS: &[(&str, &str, &str)] = &[
     ("slow", "ca90aef03bf53c90", "9705db85e66b4df8"),
     ("fast", "a7243b10ee8b719e", "74673f817b72ac96"),
     ("vertical-risers", "c133f1f3fcc4b9ea", "4ed9a4bfbd79aa53"),
+    ("robust", "35ef1efcf9f58bb7", "c75700f464064e9d"),
 ];
 
 /// Links beyond the built-ins that must keep their trajectories too (terrains and options the

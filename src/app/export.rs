@@ -46,12 +46,13 @@ impl CsvExport {
 
     /// As [`Self::start`], natively into `dir` (ignored in the browser).
     pub fn start_in(d: &Driver, dir: Option<&std::path::Path>) -> Result<Self, String> {
-        let name = format!("trace-{}-{:016x}.csv", d.preset.base, d.walker.trace_hash());
+        let name = format!(
+            "trace-{}-{:016x}.csv",
+            d.preset.base,
+            d.head().walker().trace_hash()
+        );
         let note = if d.recording.full() {
-            format!(
-                " (first {} s only)",
-                RECORD_CAP as f64 * d.walker.setup.control.control_dt
-            )
+            format!(" (first {} s only)", RECORD_CAP as f64 * d.control_dt())
         } else {
             String::new()
         };

@@ -24,7 +24,7 @@ const REGIONS: &[(&str, Place, &str)] = &[
     ("toolbar", Place::Below, "Toolbar: built-in presets, play / pause (Space), one control sample (→), restart (R), simulation speed, undo / redo of edits (Ctrl+Z / Ctrl+Shift+Z), the share link, the trace as CSV, plots on / off (P)."),
     ("params", Place::InsideBottom, "Parameters of the run, grouped by the paper's sections. Drag a slider (Shift: ten times finer), or click it and use ← →; ▲ under a slider marks the paper preset's value, ↺ returns to this preset's default. A typed value outside the valid range is clamped and the status line says so."),
     ("phase", Place::Inside, "Phase plane of the hip's horizontal motion relative to the support foot (Fig. 5): position against speed over the last 3 s, newest darkest; the red dot is now."),
-    ("status", Place::Above, "Status line: simulated time, steps, the hip speed at the last middle support moment (MSM), speed against real time, frame time and renderer. Indicators: slower (cannot keep up), reset pending, edited. Messages on the right; hover for the recent ones."),
+    ("status", Place::Above, "Status line: simulated time, steps, the hip speed at the last middle support moment (MSM), speed against real time, frame time and renderer. Indicators: slower (cannot keep up), reset pending, forked (an edit or push at a past time). Messages on the right; hover for the recent ones."),
 ];
 
 /// What each plot shows.

@@ -19,7 +19,10 @@ pub const SHORTCUTS: &[(&str, &[Shortcut])] = &[
         &[
             Shortcut { keys: "Space", action: "play / pause" },
             Shortcut { keys: "R", action: "restart with the current parameters (a paused walk stays paused)" },
-            Shortcut { keys: "→", action: "one control sample (pauses)" },
+            Shortcut { keys: "→", action: "one control sample forward (pauses; through the recorded run when a past time is shown)" },
+            Shortcut { keys: "←", action: "one control sample back (pauses)" },
+            Shortcut { keys: "Home", action: "the run's start (pauses)" },
+            Shortcut { keys: "drag the walker", action: "pull it with a spring (recorded as pushes that the link replays)" },
             Shortcut { keys: "Ctrl+Z", action: "undo the last edit (the browser's Back)" },
             Shortcut { keys: "Ctrl+Shift+Z, Ctrl+Y", action: "redo (the browser's Forward)" },
         ],
@@ -82,7 +85,7 @@ impl TunerApp {
         } else if undo {
             self.undo();
         }
-        let (space, r, right, p, m, help, sheet, esc) = ctx.input(|i| {
+        let (space, r, right, left, home, p, m, help, sheet, esc) = ctx.input(|i| {
             let plain = !i.modifiers.ctrl && !i.modifiers.command && !i.modifiers.alt;
             let key = |k| plain && i.key_pressed(k);
             let question = i
@@ -93,6 +96,8 @@ impl TunerApp {
                 key(Key::Space),
                 key(Key::R),
                 key(Key::ArrowRight),
+                key(Key::ArrowLeft),
+                key(Key::Home),
                 key(Key::P),
                 key(Key::M),
                 key(Key::H) || i.key_pressed(Key::F1),
@@ -124,9 +129,18 @@ impl TunerApp {
         if space {
             self.driver.playing = !self.driver.playing;
         }
-        if right && !self.slider_focused {
+        if self.slider_focused {
+            return;
+        }
+        if right {
             self.driver.playing = false;
             self.driver.step_once();
+        }
+        if left {
+            self.driver.step_back();
+        }
+        if home {
+            self.driver.home();
         }
     }
 }

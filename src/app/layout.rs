@@ -152,6 +152,10 @@ impl TunerApp {
             .frame(frame)
             .show(ui, |ui| self.toolbar(ui));
         self.report.region("toolbar", tb.response.rect);
+        let tl = egui::Panel::top("timeline")
+            .frame(frame)
+            .show(ui, |ui| super::timeline::bar(ui, &mut self.driver));
+        self.report.region("timeline", tl.response.rect);
 
         let st = egui::Panel::bottom("status")
             .exact_size(status::HEIGHT + 6.0)
@@ -177,13 +181,16 @@ impl TunerApp {
             self.view.plots_gen = self.view.plots_gen.wrapping_add(1);
         }
         if self.view.show_plots {
-            let max = (avail.height() - SCENE_MIN).max(PLOTS_MIN);
-            let default = (avail.height() * self.view.plots_share).clamp(PLOTS_MIN, max);
+            // In a very short window the plot area gives way first (its plots scroll), so the
+            // scene keeps SCENE_MIN while the plot area keeps at least 45 % of the height.
+            let least = PLOTS_MIN.min(0.45 * avail.height());
+            let max = (avail.height() - SCENE_MIN).max(least);
+            let default = (avail.height() * self.view.plots_share).clamp(least, max);
             let r = egui::Panel::bottom(("plots", self.view.plots_gen))
                 .frame(frame)
                 .resizable(true)
                 .default_size(default)
-                .size_range(PLOTS_MIN..=max)
+                .size_range(least..=max)
                 .show(ui, |ui| self.plot_area(ui));
             let h = r.response.rect.height();
             if avail.height() > 0.0 && (h - default).abs() > 1.0 {

@@ -73,6 +73,11 @@ fn every_plot_fits_with_labelled_axes_at_every_size() {
                 p.frame.height()
             );
         }
+        let lefts: Vec<f32> = r.plots.iter().map(|p| p.frame.left()).collect();
+        assert!(
+            lefts.iter().all(|l| (l - lefts[0]).abs() < 0.5),
+            "{w}×{h}: the plots' data areas start at {lefts:?}: their time axes do not line up"
+        );
         let low = r.plots.last().unwrap();
         if h >= 500.0 {
             assert!(
@@ -110,7 +115,7 @@ fn a_message_or_an_edit_moves_nothing() {
     a.messages.warn("a very long message ".repeat(20));
     a.driver.lagging = true;
     a.driver.pending_reset = true;
-    a.driver.edited = true;
+    a.driver.forked_at = Some(1.234);
     run(&mut a, &ctx, size, 3, 1.0);
     for (name, r) in &before {
         if *name == "message" {

@@ -5,17 +5,22 @@
 //! a budget, lays out the window ([`layout`]) and publishes the preset to the URL. Each part of
 //! the window is its own module, with an `impl TunerApp` block of its own: [`toolbar`],
 //! [`status`], [`panel`] (the parameters), [`scene`] (walker and phase plot), [`plots`], [`help`]
-//! (help overlay and shortcut sheet), [`keys`] (the shortcuts). [`report`] is what the page's
-//! JS API and the browser tests read back of what was drawn.
+//! (help overlay and shortcut sheet), [`keys`] (the shortcuts), [`timeline`] (the scrub bar),
+//! [`experiment`] (events, pushes, run A), [`perturb`] (the mouse pull), [`compare`] (run A's
+//! ghost and table). [`report`] is what the page's JS API and the browser tests read back of
+//! what was drawn.
 
+pub mod compare;
 pub mod download;
 pub mod driver;
+pub mod experiment;
 pub mod export;
 pub mod help;
 pub mod history;
 pub mod keys;
 pub mod layout;
 pub mod panel;
+pub mod perturb;
 pub mod plots;
 pub mod recording;
 pub mod report;
@@ -24,6 +29,7 @@ pub mod scene;
 pub mod slider;
 pub mod status;
 pub mod ticks;
+pub mod timeline;
 pub mod toolbar;
 pub mod url;
 
@@ -31,7 +37,9 @@ pub mod url;
 mod layout_tests;
 
 use crate::render::Renderer;
-use biped_core::preset::{builtin, fragment, link, map_part, parse_link, Notice, MAP_KEY, PARAMS};
+use biped_core::preset::{
+    builtin, comparison_fragment, fragment, map_part, parse_link, Notice, Preset, MAP_KEY,
+};
 use driver::Driver;
 use eframe::egui::{self, Color32};
 use std::collections::BTreeMap;
@@ -55,6 +63,8 @@ pub struct FrameStats {
     pub frame_ms: f64,
     /// Time spent in the app's own update (simulation, geometry, UI layout), ms.
     pub update_ms: f64,
+    /// The same, of the last frame alone, ms.
+    pub update_ms_last: f64,
     /// Frames drawn.
     pub frames: u64,
 }
@@ -97,6 +107,8 @@ pub struct TunerApp {
     hover_time: Option<f64>,
     /// Where the walker's parts are on screen (for the help overlay).
     scene_points: scene::ScenePoints,
+    /// Where the scene was drawn last frame (for the mouse pull and the JS API).
+    scene_map: Option<perturb::ScreenMap>,
 }
 
 impl TunerApp {
@@ -116,19 +128,20 @@ impl TunerApp {
 
     fn with(url: url::UrlSync, backend: String, renderer: Option<Renderer>) -> Self {
         let frag = url.shown().to_string();
-        let (preset, mut notices) = if frag.is_empty() {
-            (builtin("paper").expect("built-in preset"), Vec::new())
+        let (preset, mut notices, other) = if frag.is_empty() {
+            (builtin("paper").expect("built-in preset"), Vec::new(), None)
         } else {
             let p = parse_link(&frag);
-            (p.preset, p.notices)
+            (p.preset, p.notices, p.compare)
         };
-        let driver = Driver::new(preset).unwrap_or_else(|e| {
+        let mut driver = Driver::new(preset).unwrap_or_else(|e| {
             notices.push(Notice {
                 key: String::new(),
                 message: format!("the link's preset cannot start: {e}; opened paper instead"),
             });
             Driver::new(builtin("paper").expect("built-in preset")).expect("paper starts")
         });
+        pin_from_link(&mut driver, other, &mut notices);
         let mut map = robustness::Robustness::default();
         if let Some(m) = map_part(&frag) {
             if let Err(e) = map.from_link(&m) {
@@ -139,12 +152,8 @@ impl TunerApp {
             }
         }
         let pasted = (!notices.is_empty()).then(|| frag.clone());
-        let camera_x = driver
-            .walker
-            .sim
-            .data
-            .pose
-            .point(&driver.walker.sim.model.hip)[0];
+        let w = driver.walker();
+        let camera_x = w.sim.data.pose.point(&w.sim.model.hip)[0];
         let mut app = Self {
             driver,
             notices,
@@ -169,6 +178,7 @@ impl TunerApp {
             slider_focused: false,
             hover_time: None,
             scene_points: scene::ScenePoints::default(),
+            scene_map: None,
         };
         let applied = app.full_fragment();
         if app.pasted.is_some() {
@@ -179,9 +189,10 @@ impl TunerApp {
         app
     }
 
-    /// The fragment of what is shown: the preset, and the map's settings when it is open.
+    /// The fragment of what is shown: the run (with run A when one is pinned), and the map's
+    /// settings when it is open.
     pub fn full_fragment(&self) -> String {
-        let mut f = fragment(&self.driver.preset);
+        let mut f = share_fragment(&self.driver);
         if let Some(m) = self.map.link_part() {
             f.push_str(&format!("&{MAP_KEY}={m}"));
         }
@@ -230,6 +241,8 @@ impl TunerApp {
                 message: format!("the link's preset cannot start: {e}; kept the previous one"),
             });
         }
+        self.driver.pinned = None;
+        pin_from_link(&mut self.driver, parsed.compare, &mut self.notices);
         match map_part(text) {
             Some(m) => {
                 if let Err(e) = self.map.from_link(&m) {
@@ -258,26 +271,25 @@ impl TunerApp {
     }
 
     /// Someone else changed the fragment (back/forward, undo/redo, an edited or pasted URL). A
-    /// change of live parameters only (an undone gain edit) applies to the running walk, as the
-    /// edit itself did; anything else opens the link and restarts.
+    /// change of the events only (an undone gain edit or push during the run) goes back to where
+    /// the events differ and goes on from there, as the edit itself did; anything else opens the
+    /// link and restarts.
     fn follow_url(&mut self) {
         let Some(frag) = self.url.navigated() else {
             return;
         };
         let parsed = parse_link(&frag);
         let same_map = map_part(&frag) == self.map.link_part();
-        if same_map && parsed.notices.is_empty() && parsed.preset.base == self.driver.preset.base {
-            let mut candidate = self.driver.preset.clone();
-            for p in PARAMS.iter().filter(|p| p.live) {
-                let _ = candidate.assign(p, p.get(&parsed.preset));
-            }
-            if fragment(&candidate) == fragment(&parsed.preset) && candidate.validate().is_ok() {
-                self.driver.preset = candidate;
-                self.driver.apply_live();
-                self.notices.clear();
-                self.pasted = None;
-                return;
-            }
+        let same_a = parsed.compare.as_ref().map(fragment)
+            == self.driver.pinned.as_ref().map(|p| fragment(&p.preset));
+        if same_map
+            && same_a
+            && parsed.notices.is_empty()
+            && self.driver.follow_events(&parsed.preset)
+        {
+            self.notices.clear();
+            self.pasted = None;
+            return;
         }
         self.open_navigated(&frag);
     }
@@ -286,13 +298,15 @@ impl TunerApp {
     pub fn set_param(&mut self, key: &str, value: &str) -> Result<(), String> {
         let p = biped_core::preset::param_or_err(key).map_err(|e| e.to_string())?;
         let v = p.parse(value).map_err(|e| e.to_string())?;
-        self.driver.preset.set(p, v).map_err(|e| e.to_string())?;
         if p.live {
-            self.driver.apply_live();
+            // As the panel does: an event at the sample being viewed (at the start, the run's
+            // own value).
+            self.driver.set_live(p, v)
         } else {
+            self.driver.preset.set(p, v).map_err(|e| e.to_string())?;
             self.driver.pending_reset = true;
+            Ok(())
         }
-        Ok(())
     }
 
     /// Undoes the last settled edit (the browser's Back); false when there is none.
@@ -313,13 +327,10 @@ impl TunerApp {
         ok
     }
 
-    /// The share link of the current preset.
+    /// The share link of what is loaded (with run A when one is pinned, and the map's settings
+    /// when it is open).
     pub fn link(&self) -> String {
-        let l = link(&url::base_url(), &self.driver.preset);
-        match self.map.link_part() {
-            Some(m) => format!("{l}&{MAP_KEY}={m}"),
-            None => l,
-        }
+        format!("{}#{}", url::base_url(), self.full_fragment())
     }
 
     /// Starts "Download CSV" (formatted over the next frames; the status line says when done).
@@ -362,7 +373,7 @@ impl TunerApp {
 
     /// State for `window.biped.state()`, as JSON.
     pub fn state_json(&self) -> String {
-        let w = &self.driver.walker;
+        let w = self.driver.head().walker();
         let (fell, reason) = match &w.status {
             biped_core::walk::Status::Fallen { reason, .. } => (true, Some(reason.clone())),
             biped_core::walk::Status::Walking => (false, None),
@@ -380,10 +391,9 @@ impl TunerApp {
             "speed": self.driver.speed,
             "achieved_speed": self.driver.achieved,
             "lagging": self.driver.lagging,
-            "edited": self.driver.edited,
             "pending_reset": self.driver.pending_reset,
             "msm_speed_last": last_msm,
-            "preset": fragment(&self.driver.preset),
+            "preset": share_fragment(&self.driver),
             "address_bar": self.url.shown(),
             "can_undo": self.url.can_undo(),
             "can_redo": self.url.can_redo(),
@@ -392,11 +402,66 @@ impl TunerApp {
             "exporting": self.export.as_ref().map(|e| e.progress()),
             "frame_ms": self.stats.frame_ms,
             "update_ms": self.stats.update_ms,
+            "update_ms_last": self.stats.update_ms_last,
             "frames": self.stats.frames,
             "ready": self.ready,
             "recorded_samples": self.driver.recording.len(),
+            "view_time_s": self.driver.walker().time(),
+            "view_trace_hash": format!("{:016x}", self.driver.walker().trace_hash()),
+            "scrubbed": self.driver.scrubbed(),
+            "events": self.events_json(),
+            "compare": self.compare_json(),
+            "pinned": self.driver.pinned.as_ref().map(|p| fragment(&p.preset)),
+            "pinned_done": self.driver.pinned.as_ref().map(|p| p.done()),
+            "pulling": self.driver.pull.is_some(),
+            "forked_at_s": self.driver.forked_at,
+            "seek_ms": self.driver.seek_ms,
+            "keyframes": self.driver.keyframes(),
+            "history_bytes": self.driver.history_bytes(),
+            "recording_bytes": self.driver.recording.bytes(),
+            "torso_px": self.torso_px(),
         })
         .to_string()
+    }
+
+    /// The events as JSON: time, kind, and the key and value or the push, with the link text.
+    pub fn events_json(&self) -> serde_json::Value {
+        use biped_core::events::Action;
+        let list: Vec<serde_json::Value> = self
+            .driver
+            .events()
+            .iter()
+            .map(|e| {
+                let text = biped_core::preset::event_text(e);
+                match e.action {
+                    Action::Set { key, value } => serde_json::json!({
+                        "time": e.time, "kind": "set", "key": key, "value": value, "text": text,
+                    }),
+                    Action::Push(p) => serde_json::json!({
+                        "time": e.time, "kind": "push", "impulse": p.impulse,
+                        "duration": p.duration, "text": text,
+                    }),
+                }
+            })
+            .collect();
+        serde_json::Value::Array(list)
+    }
+
+    /// The A/B table (run A against the current run's newest state) as JSON, or null.
+    pub fn compare_json(&self) -> serde_json::Value {
+        match &self.driver.pinned {
+            Some(p) => serde_json::to_value(p.table(self.driver.head().walker()))
+                .unwrap_or(serde_json::Value::Null),
+            None => serde_json::Value::Null,
+        }
+    }
+
+    /// Where the torso's centre of mass was drawn, CSS pixels from the canvas's top left.
+    fn torso_px(&self) -> Option<[f32; 2]> {
+        let map = self.scene_map?;
+        let w = self.driver.walker();
+        let p = map.to_screen(w.sim.data.pose.point(&w.sim.model.torso_com));
+        Some([p.x, p.y])
     }
 
     /// Advances the walk by the wall time since the last frame, within a bounded share of the
@@ -411,7 +476,14 @@ impl TunerApp {
         self.wall_dt = wall_dt;
         let budget =
             (SIM_SHARE * self.stats.frame_ms / 1000.0).clamp(SIM_BUDGET_S.0, SIM_BUDGET_S.1);
+        let t0 = Instant::now();
         self.driver.advance_frame(wall_dt, budget);
+        // Run A of a comparison goes on to its stop time with what is left of the budget (at
+        // least a tenth of it, so it gets there while B is paused too).
+        if let Some(p) = self.driver.pinned.as_mut() {
+            let left = (budget - t0.elapsed().as_secs_f64()).max(0.1 * budget);
+            p.catch_up(left);
+        }
     }
 
     /// Advances a running CSV export by one frame's share.
@@ -429,14 +501,8 @@ impl TunerApp {
         }
     }
 
-    /// Applies the panel's edits to the running walk, and says why one was refused or changed.
+    /// Says why a panel edit was refused or changed (the driver applied the edits in the panel).
     fn apply_changes(&mut self, changes: &panel::Changes) {
-        if changes.live {
-            self.driver.apply_live();
-        }
-        if changes.on_reset {
-            self.driver.pending_reset = true;
-        }
         if let Some(why) = &changes.refused {
             self.messages.warn(format!("not applied: {why}"));
         }
@@ -469,6 +535,7 @@ impl TunerApp {
         self.stats.frames += 1;
         let k = if self.stats.frames < 10 { 0.5 } else { 0.05 };
         self.stats.update_ms += k * (update_ms - self.stats.update_ms);
+        self.stats.update_ms_last = update_ms;
         if self.wall_dt > 0.0 {
             self.stats.frame_ms += k * (self.wall_dt * 1000.0 - self.stats.frame_ms);
         }
@@ -490,16 +557,45 @@ impl TunerApp {
         let changes = self.layout(ui);
         self.apply_changes(&changes);
         self.robustness(ui, map_now);
-        let frag = self.full_fragment();
-        self.url.publish(
-            &frag,
-            now_s,
-            std::mem::take(&mut self.force_entry),
-            changes.dragging,
-        );
+        // While the mouse pulls, the fragment grows by 20 events a second: it is written once
+        // the pull ends (browsers limit how often the URL may change).
+        if self.driver.pull.is_none() {
+            let frag = self.full_fragment();
+            self.url.publish(
+                &frag,
+                now_s,
+                std::mem::take(&mut self.force_entry),
+                changes.dragging,
+            );
+        }
         self.update_stats(t0.elapsed().as_secs_f64() * 1000.0);
-        if self.driver.playing || self.messages.active(now_s) || self.export.is_some() {
+        if self.driver.playing
+            || self.driver.pull.is_some()
+            || self.driver.pinned.as_ref().is_some_and(|p| !p.done())
+            || self.messages.active(now_s)
+            || self.export.is_some()
+        {
             ui.ctx().request_repaint();
+        }
+    }
+}
+
+/// The fragment the URL and Copy link carry: the run, and run A when one is pinned.
+fn share_fragment(d: &Driver) -> String {
+    match &d.pinned {
+        Some(p) => comparison_fragment(&d.preset, &p.preset),
+        None => fragment(&d.preset),
+    }
+}
+
+/// Pins a link's comparison run (`a=`), with a notice when it cannot run.
+fn pin_from_link(d: &mut Driver, other: Option<Preset>, notices: &mut Vec<Notice>) {
+    if let Some(a) = other {
+        if let Err(e) = d.pin_preset(a) {
+            notices.push(Notice {
+                key: "a".into(),
+                message: format!("a: the compared run cannot start: {e}; no comparison"),
+            });
         }
     }
 }

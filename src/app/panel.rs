@@ -6,19 +6,19 @@
 //! slider ([`super::slider`]) the width of the panel. Every column has a fixed width, so the
 //! panel keeps its width while a value is typed. A typed value outside the valid range is
 //! clamped into it and the status line says so.
+//!
+//! The panel shows the parameters in effect at the time being viewed; an edit of a live
+//! parameter becomes an event of the run there ([`super::driver::Driver::edit`]), so the share
+//! link replays it. Above the parameters: the experiment section ([`experiment`]).
 
 use super::slider::{self, Marks};
-use super::TunerApp;
+use super::{experiment, TunerApp};
 use biped_core::preset::{builtin, Kind, Param, Preset, GROUPS, PARAMS};
 use eframe::egui::{self, Color32, RichText};
 
 /// What changed in one frame of the panel.
 #[derive(Default)]
 pub struct Changes {
-    /// A live parameter changed (applies now).
-    pub live: bool,
-    /// A parameter that applies on reset changed.
-    pub on_reset: bool,
     /// A slider is being dragged (URL updates are coalesced meanwhile).
     pub dragging: bool,
     /// An edit was refused (a constraint between parameters), and why.
@@ -113,8 +113,13 @@ impl TunerApp {
             .show(ui, |ui| {
                 ui.set_width(ui.available_width());
                 self.notices_box(ui);
+                if let Some(m) = experiment::show(ui, &mut self.driver) {
+                    self.messages.info(m);
+                }
                 let paper = builtin("paper").expect("built-in preset");
                 let base = builtin(self.driver.preset.base).unwrap_or_else(|| paper.clone());
+                let before = self.driver.shown();
+                let mut shown = before.clone();
                 for group in GROUPS {
                     egui::CollapsingHeader::new(group.title)
                         .default_open(group.open)
@@ -122,23 +127,26 @@ impl TunerApp {
                             if group.key == "terrain" {
                                 ui.label(format!(
                                     "roughness (peak-to-peak): {:.1} cm",
-                                    self.driver.preset.terrain.terrain().roughness() * 100.0
+                                    shown.terrain.terrain().roughness() * 100.0
                                 ));
                             }
                             for p in PARAMS.iter().filter(|p| p.group == group.key) {
-                                if !(p.shown)(&self.driver.preset) {
+                                if !(p.shown)(&shown) {
                                     continue;
                                 }
                                 let marks = Marks {
                                     paper: p.get(&paper),
                                     default: p.get(&base),
                                 };
-                                let r = row(ui, p, &mut self.driver.preset, &marks, &mut ch);
+                                let r = row(ui, p, &mut shown, &marks, &mut ch);
                                 if let Some(rects) = r {
                                     self.report.params.insert(p.key, rects);
                                 }
                             }
                         });
+                }
+                if let Some(why) = self.driver.edit(&before, &shown) {
+                    ch.refused = Some(why);
                 }
             });
         self.slider_focused = ch.slider_focused;
@@ -334,10 +342,8 @@ fn row(
         ui.add_space(2.0);
     }
     if v.to_bits() != before.to_bits() {
-        match preset.set(p, v) {
-            Ok(()) if p.live => ch.live = true,
-            Ok(()) => ch.on_reset = true,
-            Err(e) => ch.refused = Some(e.to_string()),
+        if let Err(e) = preset.set(p, v) {
+            ch.refused = Some(e.to_string());
         }
     }
     rects

@@ -8,7 +8,8 @@
 //! drawn by our renderer ([`crate::render::traces`]) in each plot's data area: far cheaper in
 //! software rendering than egui's feathered polylines, and the same to look at.
 
-use super::history::{History, Series, DECIMATE, WINDOW};
+use super::driver::Driver;
+use super::history::{History, Series, WINDOW_S};
 use super::layout::PlotView;
 use super::report::PlotReport;
 use super::ticks::{self, MIN_LABEL_PX, MIN_TIME_LABEL_PX};
@@ -27,6 +28,9 @@ const SHORT: [&str; 5] = ["θtor", "y_hip", "F_y", "F_x", "τ"];
 const TIME_AXIS_H: f32 = 18.0;
 /// Least height of one plot, points.
 const MIN_PLOT_H: f32 = 60.0;
+/// Width of every plot's value axis, points: wider than any tick label it shows (so the axis
+/// never changes width as the values change, and the five plots' time axes line up).
+const Y_AXIS_W: f32 = 64.0;
 /// Font of tick labels and legends.
 const SMALL: f32 = 11.0;
 
@@ -35,6 +39,12 @@ const RED: Color32 = Color32::from_rgb(215, 50, 40);
 const GREY: Color32 = Color32::from_gray(120);
 const GRID: Color32 = Color32::from_rgb(218, 224, 232);
 const ZERO: Color32 = Color32::from_rgb(175, 182, 192);
+/// Colour of the compared run (A).
+const GHOST: Color32 = Color32::from_rgb(150, 150, 150);
+/// Colour of the push on the torso.
+const PUSH: Color32 = Color32::from_rgb(200, 0, 160);
+/// Colour of the line at the time being viewed.
+const CURSOR: Color32 = Color32::from_gray(90);
 
 /// Bounds drawn on the plots.
 pub struct Limits {
@@ -42,6 +52,30 @@ pub struct Limits {
     pub f_clip: [f64; 2],
     /// Actuator limit, N·m.
     pub torque_limit: f64,
+}
+
+/// Which part of the run the plots show.
+#[derive(Clone, Copy, Debug)]
+pub struct Span {
+    /// First and last time shown, s.
+    pub t: (f64, f64),
+    /// The time being viewed, marked with a vertical line (when it is not the newest sample).
+    pub cursor: Option<f64>,
+}
+
+impl Span {
+    /// The plots' window: the last [`WINDOW_S`] up to the time viewed, with up to a quarter of it
+    /// after that time when a past sample is viewed (the cursor marks it); the first window
+    /// while the run is shorter.
+    pub fn of(d: &Driver) -> Self {
+        let t = d.walker().time();
+        let ahead = (d.head().time() - t).clamp(0.0, 0.25 * WINDOW_S);
+        let end = (t + ahead).max(WINDOW_S);
+        Self {
+            t: (end - WINDOW_S, end),
+            cursor: d.scrubbed().then_some(t),
+        }
+    }
 }
 
 /// How a series is drawn.
@@ -73,18 +107,18 @@ struct Def<'a> {
     rules: Vec<Rule>,
 }
 
-fn solid<'a>(name: &'static str, s: &'a Series, color: Color32) -> Trace<'a> {
+fn solid<'a>(name: &'static str, s: &'a Series, color: Color32, span: Span) -> Trace<'a> {
     Trace {
         name,
-        pts: std::borrow::Cow::Borrowed(s.points()),
+        pts: std::borrow::Cow::Borrowed(s.range(span.t.0, span.t.1)),
         color,
         style: Style::Solid,
     }
 }
 
 /// A series that mostly holds still (a set point), cut to the samples where it changes.
-fn steps<'a>(name: &'static str, s: &'a Series, color: Color32) -> Trace<'a> {
-    let pts = s.points();
+fn steps<'a>(name: &'static str, s: &'a Series, color: Color32, span: Span) -> Trace<'a> {
+    let pts = s.range(span.t.0, span.t.1);
     let mut out: Vec<PlotPoint> = Vec::new();
     for (i, p) in pts.iter().enumerate() {
         let changes = i == 0
@@ -103,7 +137,36 @@ fn steps<'a>(name: &'static str, s: &'a Series, color: Color32) -> Trace<'a> {
     }
 }
 
-fn defs<'a>(h: &'a History, lim: &Limits) -> [Def<'a>; 5] {
+/// Which series of a run's plots.
+type Pick = fn(&History) -> &Series;
+
+/// The series of each plot that run A of a comparison is drawn with (in grey, under B's).
+const GHOSTED: [(&str, Pick); 5] = [
+    ("A: torso angle", |h| &h.torso),
+    ("A: hip height", |h| &h.y_hip),
+    ("A: F_y support", |h| &h.fy),
+    ("A: F_x support", |h| &h.fx),
+    ("A: hip R", |h| &h.tau[0]),
+];
+
+/// The five plots over `span`; `ghost` is the pinned run A.
+fn defs<'a>(h: &'a History, ghost: Option<&'a History>, lim: &Limits, span: Span) -> [Def<'a>; 5] {
+    let mut d = plain_defs(h, lim, span);
+    if let Some(g) = ghost {
+        for (def, (name, pick)) in d.iter_mut().zip(GHOSTED) {
+            def.traces.insert(
+                0,
+                Trace {
+                    style: Style::Thin,
+                    ..solid(name, pick(g), GHOST, span)
+                },
+            );
+        }
+    }
+    d
+}
+
+fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span) -> [Def<'a>; 5] {
     let tau_colors = [
         Color32::from_rgb(40, 110, 220),
         Color32::from_rgb(20, 160, 90),
@@ -117,7 +180,7 @@ fn defs<'a>(h: &'a History, lim: &Limits) -> [Def<'a>; 5] {
             y_label: "θtor (rad)",
             unit: "rad",
             min_span: 0.002,
-            traces: vec![solid("torso angle", &h.torso, BLUE)],
+            traces: vec![solid("torso angle", &h.torso, BLUE, span)],
             rules: vec![],
         },
         Def {
@@ -126,8 +189,8 @@ fn defs<'a>(h: &'a History, lim: &Limits) -> [Def<'a>; 5] {
             unit: "m",
             min_span: 0.01,
             traces: vec![
-                solid("hip height", &h.y_hip, BLUE),
-                steps("desired", &h.y_des, RED),
+                solid("hip height", &h.y_hip, BLUE, span),
+                steps("desired", &h.y_des, RED, span),
             ],
             rules: vec![],
         },
@@ -137,8 +200,8 @@ fn defs<'a>(h: &'a History, lim: &Limits) -> [Def<'a>; 5] {
             unit: "N",
             min_span: 100.0,
             traces: vec![
-                solid("F_y support", &h.fy, BLUE),
-                solid("F_des (eq. 23)", &h.f_des, RED),
+                solid("F_y support", &h.fy, BLUE, span),
+                solid("F_des (eq. 23)", &h.f_des, RED, span),
             ],
             rules: vec![
                 Rule {
@@ -157,15 +220,16 @@ fn defs<'a>(h: &'a History, lim: &Limits) -> [Def<'a>; 5] {
             unit: "N",
             min_span: 100.0,
             traces: vec![
-                solid("F_x support", &h.fx, BLUE),
+                solid("F_x support", &h.fx, BLUE, span),
                 Trace {
                     style: Style::Thin,
-                    ..solid("±μ F_y", &h.fx_max, RED)
+                    ..solid("±μ F_y", &h.fx_max, RED, span)
                 },
                 Trace {
                     style: Style::Thin,
-                    ..solid("", &h.fx_min, RED)
+                    ..solid("", &h.fx_min, RED, span)
                 },
+                solid("push on the torso, x", &h.f_ext, PUSH, span),
             ],
             rules: vec![],
         },
@@ -175,7 +239,7 @@ fn defs<'a>(h: &'a History, lim: &Limits) -> [Def<'a>; 5] {
             unit: "N·m",
             min_span: 10.0,
             traces: (0..4)
-                .map(|i| solid(tau_names[i], &h.tau[i], tau_colors[i]))
+                .map(|i| solid(tau_names[i], &h.tau[i], tau_colors[i], span))
                 .collect(),
             rules: vec![
                 Rule {
@@ -227,17 +291,6 @@ struct Slot {
     group: egui::Id,
 }
 
-/// The shown time range when following the data: the last window, or its first length.
-fn follow_range(h: &History, control_dt: f64) -> [f64; 2] {
-    let len = WINDOW as f64 * DECIMATE as f64 * control_dt;
-    let last = h.torso.points().last().map_or(0.0, |p| p.x);
-    if last <= len {
-        [0.0, len]
-    } else {
-        [last - len, last]
-    }
-}
-
 impl TunerApp {
     /// The plot area (inside its resizable panel).
     pub(super) fn plot_area(&mut self, ui: &mut egui::Ui) {
@@ -269,11 +322,10 @@ impl TunerApp {
 
     fn time_plots(&mut self, ui: &mut egui::Ui) {
         let lim = Limits {
-            f_clip: self.driver.walker.ctrl.params.height.f_clip,
-            torque_limit: self.driver.walker.sim.params.torque_limit,
+            f_clip: self.driver.walker().ctrl.params.height.f_clip,
+            torque_limit: self.driver.walker().sim.params.torque_limit,
         };
-        let dt = self.driver.walker.setup.control.control_dt;
-        let follow = follow_range(&self.driver.history, dt);
+        let span = Span::of(&self.driver);
         let shown: Vec<usize> = (0..IDS.len()).filter(|&i| self.view.plots_on[i]).collect();
         if shown.is_empty() {
             ui.label("All plots are switched off: switch one on above.");
@@ -283,26 +335,21 @@ impl TunerApp {
         let n = shown.len() as f32;
         let each = (ui.available_height() - TIME_AXIS_H - gap * (n - 1.0)) / n;
         if each >= MIN_PLOT_H {
-            self.stack(ui, &shown, each, follow, &lim);
+            self.stack(ui, &shown, each, span, &lim);
         } else {
             // A window too short for every plot: they keep a readable height and scroll, with
             // the scroll bar always in view.
             egui::ScrollArea::vertical()
                 .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
                 .auto_shrink([false, false])
-                .show(ui, |ui| self.stack(ui, &shown, MIN_PLOT_H, follow, &lim));
+                .show(ui, |ui| self.stack(ui, &shown, MIN_PLOT_H, span, &lim));
         }
     }
 
-    fn stack(
-        &mut self,
-        ui: &mut egui::Ui,
-        shown: &[usize],
-        each: f32,
-        follow: [f64; 2],
-        lim: &Limits,
-    ) {
-        let defs = defs(&self.driver.history, lim);
+    fn stack(&mut self, ui: &mut egui::Ui, shown: &[usize], each: f32, span: Span, lim: &Limits) {
+        let ghost = self.driver.pinned.as_ref().map(|p| &p.history);
+        let defs = defs(&self.driver.history, ghost, lim, span);
+        let follow = [span.t.0, span.t.1];
         let group = egui::Id::unique("time axis");
         let mut hover_t = None;
         let mut laid = Vec::new();
@@ -332,7 +379,7 @@ impl TunerApp {
                 (area.bottom() - frame.bottom()) as f64,
             ];
             let legend = self.legend(ui, &defs[index], frame);
-            self.draw_lines(&mut mesh, &defs[index], &view, &legend, area);
+            self.draw_lines(&mut mesh, &defs[index], &view, &legend, area, span.cursor);
             legends.push((index, frame, view, legend, here));
         }
         if let Some(renderer) = &self.renderer {
@@ -396,7 +443,7 @@ impl TunerApp {
             .label(def.y_label)
             .tick_label_font(font.clone())
             .label_spacing(1.0..=2.0)
-            .min_thickness(40.0)
+            .min_thickness(Y_AXIS_W)
             .formatter(|m, _| {
                 let s = ticks::label(m.value, m.step_size);
                 y_labels.borrow_mut().push(s.clone());
@@ -475,6 +522,7 @@ impl TunerApp {
         view: &traces::View,
         legend: &Legend,
         area: Rect,
+        cursor: Option<f64>,
     ) {
         let ystep = ticks::step_for(view.y[0], view.y[1], view.size[1], MIN_LABEL_PX);
         for y in ticks::marks(view.y[0], view.y[1], ystep) {
@@ -494,6 +542,9 @@ impl TunerApp {
         }
         if let Some(ht) = self.hover_time {
             traces::vline(mesh, view, ht, 1.0, Color32::from_gray(90));
+        }
+        if let Some(t) = cursor {
+            traces::vline(mesh, view, t, 1.5, CURSOR);
         }
         // The legend's box and swatches, over the lines (points from the area's bottom-left).
         let local = |p: Pos2| [(p.x - area.left()) as f64, (area.bottom() - p.y) as f64];

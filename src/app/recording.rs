@@ -45,6 +45,11 @@ impl Recording {
         self.len == 0
     }
 
+    /// Bytes the chunks hold (each is allocated whole).
+    pub fn bytes(&self) -> usize {
+        self.chunks.len() * CHUNK * std::mem::size_of::<Sample>()
+    }
+
     /// The cap was reached (later samples are not kept).
     pub fn full(&self) -> bool {
         self.len >= self.cap
@@ -70,6 +75,22 @@ impl Recording {
     pub fn clear(&mut self) {
         self.chunks.clear();
         self.len = 0;
+    }
+
+    /// Keeps the first `n` samples (a fork drops the old future); snapshots keep what they hold.
+    pub fn truncate(&mut self, n: usize) {
+        if n >= self.len {
+            return;
+        }
+        let keep = n.div_ceil(CHUNK);
+        self.chunks.truncate(keep);
+        if let Some(last) = self.chunks.last_mut() {
+            let in_last = n - (keep - 1) * CHUNK;
+            if last.len() > in_last {
+                Arc::make_mut(last).truncate(in_last);
+            }
+        }
+        self.len = n;
     }
 
     /// Everything recorded so far, frozen.
@@ -110,6 +131,38 @@ mod tests {
         let mut s = w.advance().unwrap();
         s.time = t;
         s
+    }
+
+    #[test]
+    fn truncation_keeps_the_first_samples_and_frozen_snapshots() {
+        let base = sample(0.0);
+        let at = |t: f64| {
+            let mut s = base;
+            s.time = t;
+            s
+        };
+        let mut r = Recording::new(100_000);
+        for i in 0..(2 * CHUNK + 10) {
+            r.push(at(i as f64));
+        }
+        let snap = r.snapshot();
+        for n in [2 * CHUNK + 3, 2 * CHUNK, CHUNK + 1, 7, 0] {
+            r.truncate(n);
+            assert_eq!(r.len(), n);
+            let now = r.snapshot();
+            let times: Vec<f64> = now.range(0, usize::MAX / 2).map(|s| s.time).collect();
+            assert_eq!(times, (0..n).map(|i| i as f64).collect::<Vec<_>>());
+        }
+        r.push(at(-1.0));
+        assert_eq!(
+            r.snapshot().range(0, 5).map(|s| s.time).collect::<Vec<_>>(),
+            vec![-1.0]
+        );
+        assert_eq!(snap.len(), 2 * CHUNK + 10);
+        assert_eq!(
+            snap.range(2 * CHUNK + 9, 1).next().unwrap().time,
+            (2 * CHUNK + 9) as f64
+        );
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! walker), the stop-time line, and the phase plane of the hip's horizontal motion (Fig. 5):
 //! right of the scene in a wide window, an inset in its corner in a narrow one.
 
-use super::TunerApp;
+use super::{compare, perturb, TunerApp};
 use crate::render::{self, geometry, geometry::palette, Layer};
 use eframe::egui::{self, Color32, FontId, Pos2, Rect, RichText};
 use std::sync::Arc;
@@ -145,7 +145,11 @@ impl TunerApp {
 
     /// The walker, its terrain, forces and swing path.
     fn scene(&mut self, ui: &mut egui::Ui, rect: Rect) {
-        let w = &self.driver.walker;
+        let view_t = self.driver.walker().time();
+        if let Some(p) = self.driver.pinned.as_mut() {
+            p.follow(view_t);
+        }
+        let w = self.driver.walker();
         let sim = &w.sim;
         let pose = &sim.data.pose;
         let hip = pose.point(&sim.model.hip);
@@ -174,6 +178,10 @@ impl TunerApp {
         };
         let half_width = 0.5 * size[0] as f64 * per_point;
         geometry::scene(&mut mesh, &input, half_width);
+        if let Some(g) = self.driver.pinned.as_ref().and_then(|p| p.ghost()) {
+            compare::draw_ghost(&mut mesh, g);
+        }
+        perturb::draw(&mut mesh, &self.driver);
         // Where the named elements are, for the help overlay.
         let to_screen = |p: [f64; 2]| {
             Pos2::new(
@@ -214,8 +222,19 @@ impl TunerApp {
                 },
             );
         }
-        let at_until = self.driver.at_until.then(|| (w.time(), w.trace_hash()));
-        if let biped_core::walk::Status::Fallen { time, reason } = self.driver.walker.status.clone()
+        let map = perturb::ScreenMap {
+            rect,
+            center,
+            per_point,
+        };
+        self.scene_map = Some(map);
+        perturb::interact(ui, &map, &mut self.driver);
+        perturb::label(&ui.painter_at(rect), &map, &self.driver);
+        let head = self.driver.head().walker();
+        let at_until = (self.driver.at_until && !self.driver.scrubbed())
+            .then(|| (head.time(), head.trace_hash()));
+        if let biped_core::walk::Status::Fallen { time, reason } =
+            self.driver.walker().status.clone()
         {
             // Over the ground, under the walker: the fall stays in view.
             let banner = Rect::from_center_size(
@@ -252,9 +271,11 @@ impl TunerApp {
         }
     }
 
-    /// The phase plane of the hip's horizontal motion (Fig. 5), the last 3 s.
+    /// The phase plane of the hip's horizontal motion (Fig. 5), the last 3 s up to the time
+    /// viewed.
     fn phase_plot(&mut self, ui: &mut egui::Ui, rect: Rect) {
-        let trail = self.driver.history.trail.points();
+        let trail_pts = self.driver.history.trail_until(self.driver.walker().time());
+        let trail = &trail_pts[..];
         let mut x_lo: f64 = -0.3;
         let mut x_hi: f64 = 0.3;
         let mut v_lo: f64 = -0.2;

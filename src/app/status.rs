@@ -1,6 +1,6 @@
 //! The status line: one line of fixed height at the bottom of the window, whatever it says.
 //! Left the walk's figures (fixed-width numbers), then small indicators for lasting conditions
-//! (cannot keep up, changes waiting for a reset, edited during the run), then the latest message
+//! (cannot keep up, changes waiting for a reset, forked at a past time), then the latest message
 //! (copied link, saved file, a clamped value …), cut to the room left, with the full text and the
 //! recent messages on hover. Nothing here can move the rest of the window.
 
@@ -116,7 +116,7 @@ const BLUE: Color32 = Color32::from_rgb(40, 100, 210);
 impl TunerApp {
     /// The status line's contents (inside its fixed-height panel).
     pub(super) fn status_line(&mut self, ui: &mut egui::Ui) {
-        let w = &self.driver.walker;
+        let w = self.driver.walker();
         let last_msm = w
             .metrics
             .last_msm_speed()
@@ -157,9 +157,9 @@ impl TunerApp {
                 chip(ui, "reset pending", BLUE,
                     "Terrain, body or initial-state changes apply on reset (R).");
             }
-            if self.driver.edited {
-                chip(ui, "edited", Color32::from_gray(90),
-                    "A gain changed while walking: the share link restarts from t = 0 with the current values.");
+            if let Some(t) = self.driver.forked_at {
+                chip(ui, &format!("forked at {t:.3} s"), Color32::from_gray(90),
+                    "An edit or a push at a past time: the run went on from there with it; the old future is run A when nothing else was pinned.");
             }
             if let Some(job) = &self.export {
                 chip(ui, &format!("CSV {:3.0} %", 100.0 * job.progress()), BLUE,

@@ -52,7 +52,7 @@ impl TunerApp {
             }
             if ui
                 .button("Step")
-                .on_hover_text("→: one control sample")
+                .on_hover_text("→: one control sample (← back, Home the start)")
                 .clicked()
             {
                 self.driver.playing = false;
