@@ -134,6 +134,16 @@ pub enum Error {
         /// Why.
         message: String,
     },
+    /// A push's impulse beyond the limit, or a duration outside (0, limit].
+    #[error("{}", push_message(part, *value, *limit))]
+    Push {
+        /// Which number: `IX`, `IY` (N·s) or `DUR` (s).
+        part: &'static str,
+        /// What was given.
+        value: f64,
+        /// Its limit: ± the largest impulse, N·s, or the longest duration, s.
+        limit: f64,
+    },
     /// A simulation length that is not a positive number of seconds within the limit.
     #[error("duration must be a number of seconds in (0, {max}], got {value}")]
     Duration {
@@ -142,6 +152,14 @@ pub enum Error {
         /// The longest run allowed, s.
         max: f64,
     },
+}
+
+fn push_message(part: &str, value: f64, limit: f64) -> String {
+    if part == "DUR" {
+        format!("DUR = {value} s is not a duration in (0, {limit}] s")
+    } else {
+        format!("{part} = {value} N·s is not a finite impulse within ±{limit} N·s")
+    }
 }
 
 impl Error {

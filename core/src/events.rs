@@ -10,6 +10,7 @@
 //! that overlap add up. What a parameter change does to the walk is the preset's business (the
 //! registry maps keys to fields): this module only says when.
 
+use crate::error::Error;
 use crate::walk::Walker;
 use serde::Serialize;
 
@@ -31,20 +32,24 @@ pub struct Push {
 }
 
 impl Push {
-    /// Checks the numbers; the message says what is wrong.
-    pub fn check(&self) -> Result<(), String> {
-        for (name, v) in [("IX", self.impulse[0]), ("IY", self.impulse[1])] {
+    /// Checks the numbers; the error says which is wrong.
+    pub fn check(&self) -> Result<(), Error> {
+        for (part, v) in [("IX", self.impulse[0]), ("IY", self.impulse[1])] {
             if !v.is_finite() || v.abs() > MAX_PUSH_IMPULSE {
-                return Err(format!(
-                    "{name} = {v} N·s is not a finite impulse within ±{MAX_PUSH_IMPULSE} N·s"
-                ));
+                return Err(Error::Push {
+                    part,
+                    value: v,
+                    limit: MAX_PUSH_IMPULSE,
+                });
             }
         }
         let d = self.duration;
         if !d.is_finite() || d <= 0.0 || d > MAX_PUSH_DURATION {
-            return Err(format!(
-                "DUR = {d} s is not a duration in (0, {MAX_PUSH_DURATION}] s"
-            ));
+            return Err(Error::Push {
+                part: "DUR",
+                value: d,
+                limit: MAX_PUSH_DURATION,
+            });
         }
         Ok(())
     }

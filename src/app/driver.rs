@@ -394,7 +394,7 @@ impl Driver {
     /// A push at the sample being viewed.
     pub fn push(&mut self, impulse: [f64; 2], duration: f64) -> Result<(), String> {
         let p = Push { impulse, duration };
-        p.check()?;
+        p.check().map_err(|e| e.to_string())?;
         self.add_event(Action::Push(p))
     }
 
