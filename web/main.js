@@ -82,10 +82,31 @@ window.biped = {
   reset: () => call(undefined, (h) => h.reset()),
   /** The share link of what is loaded. */
   link: () => call('', (h) => h.link()),
-  /** The recorded trace in trace.csv columns. */
-  csv: () => call('', (h) => h.csv()),
+  /**
+   * The recorded trace in trace.csv columns, byte for byte (a Promise of a string). Built in
+   * chunks between which the page gets back to its frames: 120 s of trace are ~110 MB.
+   */
+  csv: () => readCsv(),
+  /** Starts "Download CSV" (the file is formatted over the next frames; state().exporting). */
+  downloadCsv: () => call(undefined, (h) => h.download_csv()),
   /** Show (true, the default) or hide (false) the live plots. */
   plots: (on = true) => call(undefined, (h) => h.plots(Boolean(on))),
+  /**
+   * What the last frame drew (parsed): screen, regions (toolbar, status, params, scene, phase,
+   * plots, message …), every parameter's slider and value field, and per plot its frame, axis
+   * ranges and the tick labels drawn. Points (CSS pixels at zoom 1).
+   */
+  layout: () => JSON.parse(call('{}', (h) => h.layout())),
+  /** Undo the last edit (the browser's Back); false when there is nothing to undo. */
+  undo: () => call(false, (h) => h.undo()),
+  /** Redo an undone edit (the browser's Forward); false when there is nothing to redo. */
+  redo: () => call(false, (h) => h.redo()),
+  /** Show (true) or hide (false) the "what am I looking at" overlay. */
+  help: (on = true) => call(undefined, (h) => h.help(Boolean(on))),
+  /** Show (true) or hide (false) the keyboard shortcut sheet. */
+  shortcuts: (on = true) => call(undefined, (h) => h.shortcuts(Boolean(on))),
+  /** Show (true) or hide (false) the parameters (the drawer on narrow screens). */
+  params: (on = true) => call(undefined, (h) => h.params(Boolean(on))),
   /** Shows the run at time t (s); returns how long the seek took, ms. */
   seek: (t) => call(0, (h) => h.seek(Number(t))),
   /** The run's events as a JSON string (list of {time, kind, key, value | impulse, duration, text}). */
@@ -123,6 +144,27 @@ window.biped = {
   /** Why the page could not start or stopped ({kind, title, detail}), or null. */
   failure: () => failure,
 };
+
+const CSV_ROWS_PER_CHUNK = 1000;
+
+// Reads the frozen trace chunk by chunk, yielding to the page between chunks.
+async function readCsv() {
+  if (!handle || !started) return '';
+  const [id, rows] = call([0, 0], (h) => h.csv_open());
+  if (!id) return '';
+  const parts = [];
+  try {
+    for (let start = 0; start === 0 || start < rows; start += CSV_ROWS_PER_CHUNK) {
+      const part = call(undefined, (h) => h.csv_chunk(id, start, CSV_ROWS_PER_CHUNK));
+      if (part === undefined) throw new Error('the app stopped while the CSV was read');
+      parts.push(part);
+      await new Promise((r) => setTimeout(r, 0));
+    }
+  } finally {
+    call(undefined, (h) => h.csv_close(id));
+  }
+  return parts.join('');
+}
 
 function safe(f, fallback) {
   try {
@@ -162,6 +204,63 @@ function watchReady() {
   requestAnimationFrame(tick);
 }
 
+// Chromium's device emulation (DevTools' device mode, Playwright's deviceScaleFactor) reports a
+// canvas' devicePixelContentBoxSize in CSS pixels while devicePixelRatio says 2. eframe sizes the
+// canvas from the former and egui lays out by the latter, so the interface came out twice too big
+// and blurred, with no room left for the scene. A real high-DPI screen (or
+// --force-device-scale-factor=2) reports the two consistently and is left alone; only the
+// inconsistent case gets the backing store it should have. This observer is created after
+// eframe's, so it runs after it on every resize.
+function fixEmulatedPixelRatio(canvas) {
+  if (typeof ResizeObserver !== 'function') return;
+  const ro = new ResizeObserver((entries) => {
+    const e = entries[entries.length - 1];
+    const dpr = window.devicePixelRatio || 1;
+    if (dpr === 1 || !e.devicePixelContentBoxSize || !e.contentBoxSize) return;
+    const css = e.contentBoxSize[0];
+    const dev = e.devicePixelContentBoxSize[0];
+    const consistent = Math.abs(dev.inlineSize - css.inlineSize * dpr) <= 1;
+    const emulated = Math.abs(dev.inlineSize - css.inlineSize) <= 1;
+    if (consistent || !emulated) return;
+    const w = Math.round(css.inlineSize * dpr);
+    const h = Math.round(css.blockSize * dpr);
+    if (canvas.width !== w || canvas.height !== h) {
+      canvas.width = w;
+      canvas.height = h;
+    }
+  });
+  ro.observe(canvas, { box: 'content-box' });
+}
+
+// The WebGL2 context, made before eframe asks for one (a canvas keeps the attributes of the first
+// request). eframe asks with the defaults, which give a 4× multisampled colour buffer and a depth
+// buffer: the app needs neither (its shapes carry their own anti-aliasing, nothing is 3-D), and in
+// software rendering (SwiftShader) every pixel of them costs. Opaque, since the app clears to an
+// opaque colour every frame.
+function prepareWebGl2(canvas) {
+  try {
+    canvas.getContext('webgl2', {
+      antialias: false,
+      depth: false,
+      stencil: false,
+      alpha: false,
+      premultipliedAlpha: true,
+      preserveDrawingBuffer: false,
+    });
+  } catch {
+    // No WebGL2: eframe's own attempt reports it.
+  }
+}
+
+// WebGPU when the browser gives an adapter, else WebGL2 (the app picks its renderer from this).
+async function hasWebGpuAdapter() {
+  try {
+    return Boolean(navigator.gpu && (await navigator.gpu.requestAdapter()));
+  } catch {
+    return false;
+  }
+}
+
 async function main() {
   const canvas = $('biped-canvas');
   let glue;
@@ -186,7 +285,9 @@ async function main() {
   }
   watchPanics();
   try {
-    await handle.start(canvas);
+    const webgpu = await hasWebGpuAdapter();
+    if (!webgpu) prepareWebGl2(canvas);
+    await handle.start(canvas, webgpu);
   } catch (e) {
     if (safe(() => handle.has_panicked(), false)) return; // the panic watcher reports it
     const gpu = 'gpu' in navigator ? 'WebGPU API present but no adapter' : 'no WebGPU';
@@ -209,6 +310,7 @@ async function main() {
   if (safe(() => handle.has_panicked(), false)) return; // the panic watcher reports it
   started = true;
   window.bipedStarted = true;
+  fixEmulatedPixelRatio(canvas);
   pool = new MapPool(handle);
   watchReady();
 }

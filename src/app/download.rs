@@ -1,32 +1,6 @@
-//! "Download CSV" (the recorded trace) and "Download results" (a robustness map's rows): in the
-//! browser a file download, natively a file in the working directory. Returns a line for the
-//! status bar.
-
-use crate::app::driver::Driver;
-
-/// File name of the export: the preset and the trace hash.
-fn file_name(d: &Driver) -> String {
-    format!(
-        "trace-{}-{:016x}.csv",
-        d.preset.base,
-        d.head().walker().trace_hash()
-    )
-}
-
-/// Saves the recorded trace; the message says where, or why not.
-pub fn save_csv(d: &Driver) -> String {
-    let csv = d.csv();
-    let name = file_name(d);
-    let note = if d.recording_full() {
-        format!(" (first {} s only)", driver_cap_seconds(d))
-    } else {
-        String::new()
-    };
-    match write(&name, &csv, "text/csv") {
-        Ok(where_) => format!("saved {where_}{note}"),
-        Err(e) => format!("could not save the CSV: {e}"),
-    }
-}
+//! "Download results" (a robustness map's rows): in the browser a file download, natively a
+//! file in the working directory. Returns a line for the status line. ("Download CSV", the
+//! recorded trace, is formatted over several frames: [`super::export`].)
 
 /// Saves a robustness map's `results.jsonl`; the message says where, or why not.
 pub fn save_results(fingerprint: &str, text: &str) -> String {
@@ -35,10 +9,6 @@ pub fn save_results(fingerprint: &str, text: &str) -> String {
         Ok(where_) => format!("saved {where_}"),
         Err(e) => format!("could not save the results: {e}"),
     }
-}
-
-fn driver_cap_seconds(d: &Driver) -> f64 {
-    crate::app::driver::RECORD_CAP as f64 * d.control_dt()
 }
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -11,12 +11,11 @@
 use super::compare::Pinned;
 use super::history::History;
 use super::perturb::Pull;
+use super::recording::Recording;
 use biped_core::events::{sample_index, sample_time, Action, Event, Push, Schedule};
 use biped_core::preset::{Preset, PARAMS};
 use biped_core::run::Run;
-use biped_core::sample::Sample;
 use biped_core::timeline::Timeline;
-use biped_core::trace::{csv_header, csv_row};
 use biped_core::walk::Walker;
 use std::sync::Arc;
 use web_time::Instant;
@@ -40,7 +39,7 @@ pub struct Driver {
     /// Plot buffers of the whole run.
     pub history: History,
     /// Samples since the reset, for the CSV export (bounded by [`RECORD_CAP`]).
-    pub recording: Vec<Sample>,
+    pub recording: Recording,
     /// Running or paused.
     pub playing: bool,
     /// Requested speed, × real time.
@@ -49,8 +48,6 @@ pub struct Driver {
     pub achieved: f64,
     /// The requested speed could not be held in the frame budget.
     pub lagging: bool,
-    /// Kept for the JS API: edits are events now, so a link always reproduces the run.
-    pub edited: bool,
     /// A parameter that applies at reset changed since the last reset.
     pub pending_reset: bool,
     /// The walk paused at the link's stop time.
@@ -79,12 +76,11 @@ impl Driver {
             timeline,
             view: None,
             history: History::new(),
-            recording: Vec::with_capacity(4096),
+            recording: Recording::new(RECORD_CAP),
             playing: true,
             speed: 1.0,
             achieved: 0.0,
             lagging: false,
-            edited: false,
             pending_reset: false,
             at_until: false,
             error: None,
@@ -131,15 +127,18 @@ impl Driver {
         self.timeline.len()
     }
 
-    /// Restarts from the current preset (terrain, initial state and events included). If the
-    /// preset is invalid the running walk is kept and the reason is stored in `error`.
+    /// Restarts from the current preset (terrain, initial state and events included). A paused
+    /// walk stays paused (to look at the start); one stopped by a fall or by the link's stop time
+    /// plays. If the preset is invalid the running walk is kept and the reason is stored in
+    /// `error`.
     pub fn reset(&mut self) {
+        let play = self.playing || self.at_until || self.run.walker().fallen();
         match Run::new(&self.preset) {
             Ok(r) => {
                 self.restart_with(r);
                 self.pending_reset = false;
                 self.error = None;
-                self.playing = true;
+                self.playing = play;
             }
             Err(e) => self.error = Some(e.to_string()),
         }
@@ -156,9 +155,10 @@ impl Driver {
         self.debt = 0.0;
     }
 
-    /// Replaces the preset and restarts (a pinned run stays: the new run is its B).
+    /// Replaces the preset and starts it (a pinned run stays: the new run is its B).
     pub fn load(&mut self, preset: Preset) {
         let old = std::mem::replace(&mut self.preset, preset);
+        self.playing = true;
         self.reset();
         if self.error.is_some() {
             self.preset = old;
@@ -234,9 +234,7 @@ impl Driver {
             Some(s) => {
                 self.timeline.observe(&self.run);
                 self.history.push(&s, self.run.walker());
-                if self.recording.len() < RECORD_CAP {
-                    self.recording.push(s);
-                }
+                self.recording.push(s);
                 true
             }
             None => false,
@@ -356,10 +354,47 @@ impl Driver {
         Ok(())
     }
 
+    /// Follows the browser's undo or redo of events: when `target` is the current preset with
+    /// other events (the same parameters at t = 0), the run goes back to the first sample where
+    /// the two lists differ and goes on from there with `target`'s events, instead of restarting:
+    /// what came before is the same run. Returns false (and changes nothing) when `target`
+    /// differs otherwise, or its events cannot be replayed.
+    pub fn follow_events(&mut self, target: &Preset) -> bool {
+        use biped_core::preset::fragment;
+        if fragment(&target.without_events()) != fragment(&self.preset.without_events())
+            || target.validate().is_err()
+        {
+            return false;
+        }
+        let (old, new) = (&self.preset.events, &target.events);
+        let same = old.iter().zip(new).take_while(|(a, b)| a == b).count();
+        let first = [old.get(same), new.get(same)]
+            .into_iter()
+            .flatten()
+            .map(|e| e.time)
+            .fold(f64::INFINITY, f64::min);
+        if !first.is_finite() {
+            return true; // the same events
+        }
+        let k = sample_index(first, self.control_dt());
+        if k < self.run.samples() {
+            self.seek_samples(k);
+            let forked = self.forked_at;
+            self.fork_view(false);
+            self.forked_at = forked;
+        } else {
+            self.view = None;
+        }
+        self.preset.events = target.events.clone();
+        self.rebuild_schedule();
+        self.pull = None;
+        true
+    }
+
     /// A push at the sample being viewed.
     pub fn push(&mut self, impulse: [f64; 2], duration: f64) -> Result<(), String> {
         let p = Push { impulse, duration };
-        p.check()?;
+        p.check().map_err(|e| e.to_string())?;
         self.add_event(Action::Push(p))
     }
 
@@ -412,12 +447,17 @@ impl Driver {
     /// after it, the keyframes, plot points and recorded samples of the old future are dropped;
     /// the old run is kept as run A when none is pinned.
     fn fork_at_view(&mut self) {
+        self.fork_view(true);
+    }
+
+    /// [`Self::fork_at_view`], keeping the old run as run A only when `as_a`.
+    fn fork_view(&mut self, as_a: bool) {
         let Some(view) = self.view.take() else {
             return;
         };
         let k = view.samples();
         let cdt = self.control_dt();
-        if self.pinned.is_none() {
+        if as_a && self.pinned.is_none() {
             if let Ok(a) = self.pinned_now() {
                 self.pinned = Some(a);
             }
@@ -549,23 +589,6 @@ impl Driver {
             Some(e) => Err(e),
             None => Ok(()),
         }
-    }
-
-    // --- Export ---------------------------------------------------------------------------
-
-    /// The recorded trace as CSV, in the columns of `biped run`'s trace.csv.
-    pub fn csv(&self) -> String {
-        let mut s = csv_header();
-        s.reserve(self.recording.len() * 900);
-        for r in &self.recording {
-            csv_row(&mut s, r);
-        }
-        s
-    }
-
-    /// The trace was cut at [`RECORD_CAP`].
-    pub fn recording_full(&self) -> bool {
-        self.recording.len() >= RECORD_CAP
     }
 }
 
@@ -758,6 +781,34 @@ mod tests {
             d.head().walker().trace_hash(),
             replay(&fragment(&d.preset), 1.0)
         );
+    }
+
+    #[test]
+    fn undoing_an_event_goes_back_to_it_and_replays_without_it() {
+        let mut d = driver("#v=1&preset=paper");
+        steps(&mut d, 500);
+        let before = d.preset.clone();
+        d.push([5.0, 0.0], 0.1).unwrap();
+        steps(&mut d, 700);
+        let with_push = d.preset.clone();
+        assert!(d.follow_events(&before), "undo");
+        assert_eq!(d.head().samples(), 500, "back at the push");
+        assert!(d.pinned.is_none(), "an undo is not a comparison");
+        steps(&mut d, 700);
+        assert_eq!(
+            d.head().walker().trace_hash(),
+            replay(&fragment(&before), 1.2),
+            "the same as the link without the push"
+        );
+        assert!(d.follow_events(&with_push), "redo");
+        steps(&mut d, 700);
+        assert_eq!(
+            d.head().walker().trace_hash(),
+            replay(&fragment(&with_push), 1.2)
+        );
+        let mut other = with_push.clone();
+        other.set(param("vdes").unwrap(), 0.3).unwrap();
+        assert!(!d.follow_events(&other), "other parameters restart");
     }
 
     #[test]

@@ -1,44 +1,63 @@
-//! The tuner: one window (a browser canvas or a desktop window) with the walker drawn by wgpu,
-//! the phase plot, the live plots, the parameter panel and the transport controls.
+//! The tuner: one window (a browser canvas or a desktop window) with the walker drawn by our
+//! renderer, the phase plot, the live plots, the parameter panel and the transport controls.
+//!
+//! The frame ([`TunerApp::ui`]) follows the URL, reads the keyboard, advances the walk within
+//! a budget, lays out the window ([`layout`]) and publishes the preset to the URL. Each part of
+//! the window is its own module, with an `impl TunerApp` block of its own: [`toolbar`],
+//! [`status`], [`panel`] (the parameters), [`scene`] (walker and phase plot), [`plots`], [`help`]
+//! (help overlay and shortcut sheet), [`keys`] (the shortcuts), [`timeline`] (the scrub bar),
+//! [`experiment`] (events, pushes, run A), [`perturb`] (the mouse pull), [`compare`] (run A's
+//! ghost and table). [`report`] is what the page's JS API and the browser tests read back of
+//! what was drawn.
 
 pub mod compare;
 pub mod download;
 pub mod driver;
 pub mod experiment;
+pub mod export;
+pub mod help;
 pub mod history;
 pub mod jobs;
+pub mod keys;
+pub mod layout;
 pub mod panel;
 pub mod perturb;
 pub mod plots;
 pub mod push_test;
+pub mod recording;
+pub mod report;
 pub mod return_map;
 pub mod robustness;
+pub mod scene;
+pub mod slider;
+pub mod status;
+pub mod ticks;
 pub mod timeline;
+pub mod toolbar;
 pub mod url;
 
-use crate::render::{self, geometry, Layer};
+#[cfg(test)]
+mod layout_tests;
+
+use crate::render::Renderer;
 use biped_core::preset::{
-    builtin, builtin_names, comparison_fragment, fragment, map_part, parse_link, Notice, Preset,
-    MAP_KEY,
+    builtin, comparison_fragment, fragment, map_part, parse_link, Notice, Preset, MAP_KEY,
 };
-use driver::{Driver, SPEED_RANGE};
-use eframe::egui::{self, Color32, RichText};
-use std::sync::Arc;
+use driver::Driver;
+use eframe::egui::{self, Color32};
+use std::collections::BTreeMap;
 use web_time::Instant;
 
-/// Colour behind the walker.
-const SKY: Color32 = Color32::from_rgb(235, 242, 250);
+/// The window's background: the clear colour, under every panel and the scene's sky. Nothing
+/// large is filled on top of it (in software rendering each filled pixel of egui's shader costs
+/// far more than the clear; see [`crate::render`]).
+pub const BACKGROUND: Color32 = Color32::from_rgb(240, 244, 249);
 /// Share of a frame the simulation may take (the rest is drawing and layout).
 const SIM_SHARE: f64 = 0.4;
 /// Least and most simulation time per frame, s.
 const SIM_BUDGET_S: (f64, f64) = (0.006, 0.04);
-/// How long a status message stays, s.
-const TOAST_S: f64 = 6.0;
-/// Smallest side of the phase plane and the return map stacked above each other, px (lower
-/// panels put them side by side).
-const MIN_SIDE: f32 = 150.0;
-/// Length of a contact-force arrow per newton, m (0.3 m per kN).
-const FORCE_SCALE_M_PER_N: f64 = 0.3 / 1000.0;
+/// Time per frame a CSV export may take, s.
+const EXPORT_BUDGET_S: f64 = 0.008;
 
 /// Frame-time statistics for the status line and `window.biped.state()`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -59,72 +78,79 @@ pub struct TunerApp {
     pub driver: Driver,
     /// Problems with the last link opened, shown until dismissed.
     pub notices: Vec<Notice>,
+    /// The link as the user gave it, when parts of it were refused (shown with the notices).
+    pub pasted: Option<String>,
     /// Rendering backend ("webgpu", "webgl2", "vulkan", …).
     pub backend: String,
     /// The first frame has been drawn.
     pub ready: bool,
     /// Frame statistics.
     pub stats: FrameStats,
-    /// Show the live plots.
-    pub show_plots: bool,
-    /// A message for the status line (copied link, saved file …) and when it was set.
-    pub toast: Option<(String, f64)>,
-    /// The Robustness view.
+    /// Messages for the status line (copied link, saved file, clamped value …).
+    pub messages: status::Messages,
+    /// What the window shows: plots, drawer, overlays.
+    pub view: layout::View,
+    /// What the last frame drew, for the JS API and the tests.
+    pub report: report::Report,
+    /// The Robustness view (its own window).
     pub map: robustness::Robustness,
-    /// The push test (its searches run in the robustness view's workers).
+    /// The push test (its own window; its searches run in the robustness view's workers).
     pub push: push_test::PushTest,
     /// The live return map beside the phase plane.
     pub return_map: return_map::ReturnMap,
+    started: Instant,
     url: url::UrlSync,
     force_entry: bool,
-    render_ok: bool,
+    renderer: Option<Renderer>,
     last_frame: Option<Instant>,
     wall_dt: f64,
     camera_x: f64,
+    export: Option<export::CsvExport>,
+    csv_reads: BTreeMap<u32, recording::Snapshot>,
+    next_read: u32,
+    /// A parameter slider has keyboard focus (it takes the arrow keys).
+    slider_focused: bool,
+    /// The time under the pointer in a plot (last frame), s.
+    hover_time: Option<f64>,
+    /// Where the walker's parts are on screen (for the help overlay).
+    scene_points: scene::ScenePoints,
     /// Where the scene was drawn last frame (for the mouse pull and the JS API).
     scene_map: Option<perturb::ScreenMap>,
-    started: Instant,
 }
 
 impl TunerApp {
     /// Creates the app from the page's fragment (or the paper preset).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let (backend, render_ok) = match cc.wgpu_render_state.as_ref() {
-            Some(rs) => {
-                render::install(rs);
-                (backend_name(rs.adapter.get_info().backend), true)
-            }
-            None => ("none".to_string(), false),
+        let (renderer, backend) = match Renderer::install(cc) {
+            Some((r, name)) => (Some(r), name),
+            None => (None, "none".to_string()),
         };
-        let frag = url::fragment().unwrap_or_default();
-        let (preset, notices, other) = if frag.is_empty() {
+        layout::style(&cc.egui_ctx);
+        Self::with(
+            url::UrlSync::new(url::Platform::default()),
+            backend,
+            renderer,
+        )
+    }
+
+    fn with(url: url::UrlSync, backend: String, renderer: Option<Renderer>) -> Self {
+        let frag = url.shown().to_string();
+        let (preset, mut notices, other) = if frag.is_empty() {
             (builtin("paper").expect("built-in preset"), Vec::new(), None)
         } else {
             let p = parse_link(&frag);
             (p.preset, p.notices, p.compare)
         };
-        Self::with(preset, notices, other, backend, render_ok, &frag)
-    }
-
-    fn with(
-        preset: Preset,
-        mut notices: Vec<Notice>,
-        other: Option<Preset>,
-        backend: String,
-        render_ok: bool,
-        frag: &str,
-    ) -> Self {
-        let driver = Driver::new(preset).unwrap_or_else(|e| {
+        let mut driver = Driver::new(preset).unwrap_or_else(|e| {
             notices.push(Notice {
                 key: String::new(),
                 message: format!("the link's preset cannot start: {e}; opened paper instead"),
             });
             Driver::new(builtin("paper").expect("built-in preset")).expect("paper starts")
         });
-        let mut driver = driver;
         pin_from_link(&mut driver, other, &mut notices);
         let mut map = robustness::Robustness::default();
-        if let Some(m) = map_part(frag) {
+        if let Some(m) = map_part(&frag) {
             if let Err(e) = map.from_link(&m) {
                 notices.push(Notice {
                     key: MAP_KEY.into(),
@@ -132,31 +158,43 @@ impl TunerApp {
                 });
             }
         }
-        let url = url::UrlSync::new(frag);
+        let pasted = (!notices.is_empty()).then(|| frag.clone());
         let w = driver.walker();
         let camera_x = w.sim.data.pose.point(&w.sim.model.hip)[0];
         let mut app = Self {
             driver,
             notices,
+            pasted,
             backend,
             ready: false,
             stats: FrameStats::default(),
-            show_plots: true,
-            toast: None,
+            messages: status::Messages::default(),
+            view: layout::View::default(),
+            report: report::Report::default(),
             map,
             push: push_test::PushTest::default(),
             return_map: return_map::ReturnMap::default(),
+            started: Instant::now(),
             url,
             force_entry: false,
-            render_ok,
+            renderer,
             last_frame: None,
             wall_dt: 0.0,
             camera_x,
+            export: None,
+            csv_reads: BTreeMap::new(),
+            next_read: 1,
+            slider_focused: false,
+            hover_time: None,
+            scene_points: scene::ScenePoints::default(),
             scene_map: None,
-            started: Instant::now(),
         };
-        let f = app.full_fragment();
-        app.url.replace(&f);
+        let applied = app.full_fragment();
+        if app.pasted.is_some() {
+            app.url.applied(&applied);
+        } else {
+            app.url.replace(&applied);
+        }
         app
     }
 
@@ -188,10 +226,21 @@ impl TunerApp {
         Ok(())
     }
 
-    /// Opens a share link or fragment (from the JS API, or typed into the address bar): the valid
-    /// part is applied and started, every rejected part becomes a notice, and a link that cannot
-    /// start keeps the last good parameters. The previous preset stays in the browser history.
+    /// Seconds since the app started, for the map's bookkeeping.
+    pub fn now_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// Opens a share link or fragment (the JS API): the valid part is applied and started,
+    /// every rejected part becomes a notice, and a link that cannot start keeps the last good
+    /// parameters. What is applied becomes a new history entry (undo returns to what was before).
     pub fn open_link(&mut self, text: &str) {
+        self.load_link(text);
+        self.force_entry = true;
+    }
+
+    /// Parses and loads a link; the notices say what was refused.
+    fn load_link(&mut self, text: &str) {
         let parsed = parse_link(text);
         self.notices = parsed.notices;
         self.driver.load(parsed.preset);
@@ -214,8 +263,44 @@ impl TunerApp {
             }
             None => self.map.open = false,
         }
-        let f = self.full_fragment();
-        self.url.replace(&f);
+        self.pasted = (!self.notices.is_empty()).then(|| text.to_string());
+    }
+
+    /// Opens a fragment the address bar got from elsewhere (typed, pasted, back/forward). When
+    /// parts of it were refused the address bar keeps it as given, so it can be corrected;
+    /// otherwise it shows what was applied.
+    fn open_navigated(&mut self, frag: &str) {
+        self.load_link(frag);
+        let applied = self.full_fragment();
+        if self.notices.is_empty() {
+            self.url.replace(&applied);
+        } else {
+            self.url.applied(&applied);
+        }
+    }
+
+    /// Someone else changed the fragment (back/forward, undo/redo, an edited or pasted URL). A
+    /// change of the events only (an undone gain edit or push during the run) goes back to where
+    /// the events differ and goes on from there, as the edit itself did; anything else opens the
+    /// link and restarts.
+    fn follow_url(&mut self) {
+        let Some(frag) = self.url.navigated() else {
+            return;
+        };
+        let parsed = parse_link(&frag);
+        let same_map = map_part(&frag) == self.map.link_part();
+        let same_a = parsed.compare.as_ref().map(fragment)
+            == self.driver.pinned.as_ref().map(|p| fragment(&p.preset));
+        if same_map
+            && same_a
+            && parsed.notices.is_empty()
+            && self.driver.follow_events(&parsed.preset)
+        {
+            self.notices.clear();
+            self.pasted = None;
+            return;
+        }
+        self.open_navigated(&frag);
     }
 
     /// Sets one parameter by key (the JS API); the error names the problem.
@@ -233,15 +318,66 @@ impl TunerApp {
         }
     }
 
-    /// Seconds since the app started (egui's clock), for the map's bookkeeping.
-    pub fn now_s(&self) -> f64 {
-        self.started.elapsed().as_secs_f64()
+    /// Undoes the last settled edit (the browser's Back); false when there is none.
+    pub fn undo(&mut self) -> bool {
+        let ok = self.url.undo();
+        if !ok {
+            self.messages.info("nothing to undo");
+        }
+        ok
+    }
+
+    /// Redoes an undone edit (the browser's Forward); false when there is none.
+    pub fn redo(&mut self) -> bool {
+        let ok = self.url.redo();
+        if !ok {
+            self.messages.info("nothing to redo");
+        }
+        ok
     }
 
     /// The share link of what is loaded (with run A when one is pinned, and the map's settings
     /// when it is open).
     pub fn link(&self) -> String {
         format!("{}#{}", url::base_url(), self.full_fragment())
+    }
+
+    /// Starts "Download CSV" (formatted over the next frames; the status line says when done).
+    pub fn start_export(&mut self) {
+        if self.export.is_some() {
+            self.messages.info("a CSV export is already running");
+            return;
+        }
+        match export::CsvExport::start(&self.driver) {
+            Ok(job) => self.export = Some(job),
+            Err(e) => self.messages.warn(format!("could not save the CSV: {e}")),
+        }
+    }
+
+    /// Freezes the recording for `window.biped.csv()`: returns a handle and the number of rows.
+    pub fn csv_open(&mut self) -> (u32, usize) {
+        let id = self.next_read;
+        self.next_read = self.next_read.wrapping_add(1).max(1);
+        let snap = self.driver.recording.snapshot();
+        let n = snap.len();
+        // Keep at most a few readers: a page that never closes its reads cannot pile them up.
+        while self.csv_reads.len() >= 4 {
+            self.csv_reads.pop_first();
+        }
+        self.csv_reads.insert(id, snap);
+        (id, n)
+    }
+
+    /// Rows `start .. start + n` of a frozen recording as CSV (the header comes with row 0).
+    pub fn csv_chunk(&self, id: u32, start: usize, n: usize) -> Option<String> {
+        self.csv_reads
+            .get(&id)
+            .map(|s| export::csv_chunk(s, start, n))
+    }
+
+    /// Releases a frozen recording.
+    pub fn csv_close(&mut self, id: u32) {
+        self.csv_reads.remove(&id);
     }
 
     /// State for `window.biped.state()`, as JSON.
@@ -264,10 +400,15 @@ impl TunerApp {
             "speed": self.driver.speed,
             "achieved_speed": self.driver.achieved,
             "lagging": self.driver.lagging,
-            "edited": self.driver.edited,
+            "pending_reset": self.driver.pending_reset,
             "msm_speed_last": last_msm,
             "preset": share_fragment(&self.driver),
+            "address_bar": self.url.shown(),
+            "can_undo": self.url.can_undo(),
+            "can_redo": self.url.can_redo(),
             "notices": self.notices.iter().map(|n| serde_json::json!({"key": n.key, "message": n.message})).collect::<Vec<_>>(),
+            "messages": self.messages.recent_json(10),
+            "exporting": self.export.as_ref().map(|e| e.progress()),
             "frame_ms": self.stats.frame_ms,
             "update_ms": self.stats.update_ms,
             "update_ms_last": self.stats.update_ms_last,
@@ -286,7 +427,7 @@ impl TunerApp {
             "seek_ms": self.driver.seek_ms,
             "keyframes": self.driver.keyframes(),
             "history_bytes": self.driver.history_bytes(),
-            "recording_bytes": self.driver.recording.capacity() * std::mem::size_of::<biped_core::sample::Sample>(),
+            "recording_bytes": self.driver.recording.bytes(),
             "torso_px": self.torso_px(),
         })
         .to_string()
@@ -332,439 +473,6 @@ impl TunerApp {
         Some([p.x, p.y])
     }
 
-    fn toast(&mut self, ui: &egui::Ui, msg: impl Into<String>) {
-        self.toast = Some((msg.into(), ui.input(|i| i.time)));
-    }
-
-    fn keyboard(&mut self, ui: &egui::Ui) {
-        if ui.ctx().egui_wants_keyboard_input() {
-            return;
-        }
-        timeline::keys(ui, &mut self.driver);
-        let (space, r, right) = ui.input(|i| {
-            (
-                i.key_pressed(egui::Key::Space),
-                i.key_pressed(egui::Key::R),
-                i.key_pressed(egui::Key::ArrowRight),
-            )
-        });
-        if space {
-            self.driver.playing = !self.driver.playing;
-        }
-        if r {
-            self.driver.reset();
-        }
-        if right {
-            self.driver.playing = false;
-            self.driver.step_once();
-        }
-    }
-
-    fn top_bar(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
-            ui.heading("Compliant biped");
-            ui.separator();
-            let current = self.driver.preset.base;
-            egui::ComboBox::from_id_salt("preset")
-                .selected_text(format!("preset: {current}"))
-                .show_ui(ui, |ui| {
-                    for name in builtin_names() {
-                        let doc = biped_core::preset::BUILTINS
-                            .iter()
-                            .find(|b| b.name == name)
-                            .map(|b| b.doc)
-                            .unwrap_or("");
-                        if ui
-                            .selectable_label(current == name, name)
-                            .on_hover_text(doc)
-                            .clicked()
-                        {
-                            if let Some(p) = builtin(name) {
-                                self.driver.load(p);
-                                self.notices.clear();
-                                self.force_entry = true;
-                            }
-                        }
-                    }
-                });
-            ui.separator();
-            let play = if self.driver.playing { "Pause" } else { "Play" };
-            if ui.button(play).on_hover_text("Space").clicked() {
-                self.driver.playing = !self.driver.playing;
-            }
-            if ui
-                .button("Step")
-                .on_hover_text("→ (one control sample; ← back, Home the start)")
-                .clicked()
-            {
-                self.driver.playing = false;
-                self.driver.step_once();
-            }
-            if ui
-                .button("Reset")
-                .on_hover_text("R: restart with the current parameters")
-                .clicked()
-            {
-                self.driver.reset();
-            }
-            if ui
-                .button("Reset to preset")
-                .on_hover_text("Discard every change and restart the built-in preset")
-                .clicked()
-            {
-                if let Some(p) = builtin(self.driver.preset.base) {
-                    self.driver.load(p);
-                    self.force_entry = true;
-                }
-            }
-            ui.separator();
-            ui.label("speed");
-            ui.add(
-                egui::Slider::new(&mut self.driver.speed, SPEED_RANGE.0..=SPEED_RANGE.1)
-                    .logarithmic(true)
-                    .suffix("×")
-                    .max_decimals(2),
-            );
-            ui.separator();
-            if ui.button("Copy link").clicked() {
-                let l = self.link();
-                ui.ctx().copy_text(l.clone());
-                self.toast(ui, format!("copied {l}"));
-            }
-            if ui.button("Download CSV").clicked() {
-                let msg = download::save_csv(&self.driver);
-                self.toast(ui, msg);
-            }
-            ui.checkbox(&mut self.show_plots, "plots");
-            ui.toggle_value(&mut self.map.open, "Robustness map")
-                .on_hover_text("The outcome over a grid of two parameters around this preset, computed in the background");
-            ui.toggle_value(&mut self.push.open, "Push test").on_hover_text(
-                "The largest push at the torso survived at each phase of a step (biped push-recovery), computed in the background",
-            );
-        });
-    }
-
-    fn status_line(&mut self, ui: &mut egui::Ui) {
-        let w = self.driver.walker();
-        let last_msm = w
-            .metrics
-            .last_msm_speed()
-            .map(|v| format!("{v:.3} m/s"))
-            .unwrap_or_else(|| "—".into());
-        ui.horizontal_wrapped(|ui| {
-            ui.monospace(format!("t = {:7.3} s", w.time()));
-            ui.separator();
-            ui.monospace(format!("steps {}", w.metrics.touchdowns));
-            ui.separator();
-            ui.monospace(format!("MSM speed (last step) {last_msm}"));
-            ui.separator();
-            let sp = if self.driver.playing {
-                format!("{:.2}× real time", self.driver.achieved)
-            } else {
-                "paused".into()
-            };
-            ui.monospace(sp);
-            if self.driver.lagging {
-                ui.colored_label(
-                    Color32::from_rgb(200, 120, 0),
-                    format!(
-                        "cannot keep up with {:.1}×: running slower",
-                        self.driver.speed
-                    ),
-                );
-            }
-            ui.separator();
-            ui.monospace(format!(
-                "{:.1} ms/frame ({:.1} ms update) · {}",
-                self.stats.frame_ms, self.stats.update_ms, self.backend
-            ))
-            .on_hover_text("Mean time between frames, and the part of it the app's own update takes (simulation, geometry, layout).");
-            if let Some(t) = self.driver.forked_at {
-                ui.separator();
-                ui.label(RichText::new(format!("forked at t = {t:.3} s")).italics())
-                    .on_hover_text("An edit or a push at a past time: the run went on from there with it; the old future is run A when nothing else was pinned.");
-            }
-            if self.driver.pending_reset {
-                ui.separator();
-                ui.colored_label(Color32::from_rgb(40, 110, 220), "terrain/body/initial changes apply on reset (R)");
-            }
-            if let Some((msg, _)) = &self.toast {
-                ui.separator();
-                ui.label(msg);
-            }
-        });
-    }
-
-    fn notices_box(&mut self, ui: &mut egui::Ui) {
-        if self.notices.is_empty() && self.driver.error.is_none() {
-            return;
-        }
-        egui::Frame::new()
-            .fill(Color32::from_rgb(255, 243, 205))
-            .inner_margin(6.0)
-            .show(ui, |ui| {
-                ui.strong("Parts of the link were not applied:");
-                for n in &self.notices {
-                    ui.label(format!("• {}", n.message));
-                }
-                if let Some(e) = &self.driver.error {
-                    ui.label(format!("• {e}"));
-                }
-                if ui.button("Dismiss").clicked() {
-                    self.notices.clear();
-                    self.driver.error = None;
-                }
-            });
-    }
-
-    fn scene(&mut self, ui: &mut egui::Ui, rect: egui::Rect) {
-        let view_t = self.driver.walker().time();
-        if let Some(p) = self.driver.pinned.as_mut() {
-            p.follow(view_t);
-        }
-        let w = self.driver.walker();
-        let sim = &w.sim;
-        let pose = &sim.data.pose;
-        let hip = pose.point(&sim.model.hip);
-        // The camera follows the hip smoothly (time constant 0.15 s, whatever the frame rate).
-        let dt = ui.input(|i| i.unstable_dt).clamp(0.0, 1.0) as f64;
-        self.camera_x += (hip[0] - self.camera_x) * (1.0 - (-dt / 0.15).exp());
-        if (hip[0] - self.camera_x).abs() > 2.0 {
-            self.camera_x = hip[0];
-        }
-        let size = [rect.width(), rect.height()];
-        let view_h = 1.6;
-        let per_point = view_h / size[1].max(1.0) as f64;
-        let center = [self.camera_x, 0.55];
-        let mut mesh = geometry::Mesh::new(center, per_point);
-        let d = &sim.data;
-        let input = geometry::SceneInput {
-            model: &sim.model,
-            terrain: &sim.terrain,
-            pose,
-            forces: [d.contact_st.force, d.contact_sw.force],
-            normals: [d.contact_st.normal, d.contact_sw.normal],
-            normal_forces: [d.contact_st.normal_force, d.contact_sw.normal_force],
-            slipping: [d.contact_st.slipping, d.contact_sw.slipping],
-            mu: sim.contact.mu,
-            plan: Some((w.ctrl.plan(), w.ctrl.params.y_des)),
-            force_scale: FORCE_SCALE_M_PER_N,
-        };
-        let half_width = 0.5 * size[0] as f64 * per_point;
-        geometry::scene(&mut mesh, &input, half_width);
-        if let Some(g) = self.driver.pinned.as_ref().and_then(|p| p.ghost()) {
-            compare::draw_ghost(&mut mesh, g);
-        }
-        perturb::draw(&mut mesh, &self.driver);
-        let uniforms = mesh.uniforms(size);
-        // The sky is the central panel's own fill (software renderers pay per filled pixel).
-        if self.render_ok {
-            render::paint(
-                ui,
-                rect,
-                render::Callback {
-                    layer: Layer::Scene,
-                    uniforms,
-                    vertices: Arc::new(mesh.vertices),
-                },
-            );
-        }
-        let map = perturb::ScreenMap {
-            rect,
-            center,
-            per_point,
-        };
-        self.scene_map = Some(map);
-        perturb::interact(ui, &map, &mut self.driver);
-        let painter = ui.painter_at(rect);
-        perturb::label(&painter, &map, &self.driver);
-        painter.text(
-            rect.left_top() + egui::vec2(8.0, 6.0),
-            egui::Align2::LEFT_TOP,
-            format!(
-                "support leg blue · swing leg orange · contact force {} m per kN (green sticking, red slipping) with its friction cone · dashed: swing path of eqs. 14–15",
-                FORCE_SCALE_M_PER_N * 1000.0
-            ),
-            egui::FontId::proportional(12.0),
-            Color32::from_gray(70),
-        );
-        let head = self.driver.head().walker();
-        let at_until = (self.driver.at_until && !self.driver.scrubbed())
-            .then(|| (head.time(), head.trace_hash()));
-        if let biped_core::walk::Status::Fallen { time, reason } =
-            self.driver.walker().status.clone()
-        {
-            let banner = egui::Rect::from_center_size(
-                rect.center_top() + egui::vec2(0.0, 60.0),
-                egui::vec2(rect.width().min(560.0), 76.0),
-            );
-            ui.scope_builder(egui::UiBuilder::new().max_rect(banner), |ui| {
-                egui::Frame::new()
-                    .fill(Color32::from_rgb(255, 225, 225))
-                    .stroke(egui::Stroke::new(1.0, Color32::from_rgb(200, 40, 40)))
-                    .inner_margin(8.0)
-                    .show(ui, |ui| {
-                        ui.label(
-                            RichText::new(format!("Fell at t = {time:.3} s: {reason}")).strong(),
-                        );
-                        if ui.button("Reset").clicked() {
-                            self.driver.reset();
-                        }
-                    });
-            });
-        }
-        if let Some((t, hash)) = at_until {
-            painter.text(
-                rect.center_bottom() - egui::vec2(0.0, 14.0),
-                egui::Align2::CENTER_BOTTOM,
-                format!("stopped at t = {t:.3} s (the link's stop time) · trace hash {hash:016x}"),
-                egui::FontId::monospace(14.0),
-                Color32::from_rgb(30, 30, 30),
-            );
-        }
-    }
-
-    fn phase_plot(&mut self, ui: &mut egui::Ui, rect: egui::Rect) {
-        let trail_pts = self.driver.history.trail_until(self.driver.walker().time());
-        let trail = &trail_pts[..];
-        let mut x_lo: f64 = -0.3;
-        let mut x_hi: f64 = 0.3;
-        let mut v_lo: f64 = -0.2;
-        let mut v_hi: f64 = 1.5;
-        for p in trail {
-            x_lo = x_lo.min(p[0]);
-            x_hi = x_hi.max(p[0]);
-            v_lo = v_lo.min(p[1]);
-            v_hi = v_hi.max(p[1]);
-        }
-        let bounds = [x_lo, x_hi, v_lo, v_hi];
-        let plot = rect.shrink2(egui::vec2(36.0, 22.0));
-        let size = [plot.width(), plot.height()];
-        let mut mesh = geometry::Mesh::new([0.5 * size[0] as f64, 0.5 * size[1] as f64], 1.0);
-        geometry::phase(
-            &mut mesh,
-            trail,
-            bounds,
-            size,
-            Color32::from_rgb(40, 90, 200),
-        );
-        let painter = ui.painter_at(rect);
-        painter.rect_filled(rect, 0.0, Color32::WHITE);
-        painter.rect_stroke(
-            plot,
-            0.0,
-            egui::Stroke::new(1.0, Color32::from_gray(160)),
-            egui::StrokeKind::Inside,
-        );
-        if self.render_ok {
-            render::paint(
-                ui,
-                plot,
-                render::Callback {
-                    layer: Layer::Phase,
-                    uniforms: mesh.uniforms(size),
-                    vertices: Arc::new(mesh.vertices),
-                },
-            );
-        }
-        let font = egui::FontId::proportional(11.0);
-        let grey = Color32::from_gray(60);
-        painter.text(
-            rect.center_top() + egui::vec2(0.0, 3.0),
-            egui::Align2::CENTER_TOP,
-            "phase plane of the hip (Fig. 5), last 3 s",
-            egui::FontId::proportional(12.0),
-            grey,
-        );
-        let label = |pos: egui::Pos2, align: egui::Align2, text: String| {
-            painter.text(pos, align, text, font.clone(), grey);
-        };
-        label(
-            plot.left_bottom() + egui::vec2(0.0, 3.0),
-            egui::Align2::LEFT_TOP,
-            format!("{x_lo:.2}"),
-        );
-        label(
-            plot.right_bottom() + egui::vec2(0.0, 3.0),
-            egui::Align2::RIGHT_TOP,
-            format!("{x_hi:.2}"),
-        );
-        label(
-            plot.center_bottom() + egui::vec2(0.0, 3.0),
-            egui::Align2::CENTER_TOP,
-            "x_hip (m)".into(),
-        );
-        label(
-            plot.left_top() - egui::vec2(3.0, 0.0),
-            egui::Align2::RIGHT_TOP,
-            format!("{v_hi:.1}"),
-        );
-        label(
-            plot.left_bottom() - egui::vec2(3.0, 0.0),
-            egui::Align2::RIGHT_BOTTOM,
-            format!("{v_lo:.1}"),
-        );
-        label(
-            plot.left_center() - egui::vec2(3.0, 0.0),
-            egui::Align2::RIGHT_CENTER,
-            "v_hip\n(m/s)".into(),
-        );
-    }
-}
-
-/// The fragment the URL and Copy link carry: the run, and run A when one is pinned.
-fn share_fragment(d: &Driver) -> String {
-    match &d.pinned {
-        Some(p) => comparison_fragment(&d.preset, &p.preset),
-        None => fragment(&d.preset),
-    }
-}
-
-/// Pins a link's comparison run (`a=`), with a notice when it cannot run.
-fn pin_from_link(d: &mut Driver, other: Option<Preset>, notices: &mut Vec<Notice>) {
-    if let Some(a) = other {
-        if let Err(e) = d.pin_preset(a) {
-            notices.push(Notice {
-                key: "a".into(),
-                message: format!("a: the compared run cannot start: {e}; no comparison"),
-            });
-        }
-    }
-}
-
-/// The plots' window: the last [`history::WINDOW_S`] up to the time viewed, with up to a
-/// quarter of it after that time when a past sample is viewed (the cursor marks it).
-fn plot_span(d: &Driver) -> plots::Span {
-    let t = d.walker().time();
-    let ahead = (d.head().time() - t).clamp(0.0, 0.25 * history::WINDOW_S);
-    plots::Span {
-        t: (t + ahead - history::WINDOW_S, t + ahead),
-        cursor: d.scrubbed().then_some(t),
-    }
-}
-
-fn backend_name(b: eframe::wgpu::Backend) -> String {
-    match b {
-        eframe::wgpu::Backend::BrowserWebGpu => "webgpu".into(),
-        eframe::wgpu::Backend::Gl => {
-            if cfg!(target_arch = "wasm32") {
-                "webgl2".into()
-            } else {
-                "gl".into()
-            }
-        }
-        other => format!("{other:?}").to_lowercase(),
-    }
-}
-
-impl TunerApp {
-    /// Someone else changed the fragment (back/forward, an edited or pasted URL): open it.
-    fn follow_url(&mut self) {
-        if let Some(frag) = self.url.navigated() {
-            self.open_link(&frag);
-        }
-    }
-
     /// Advances the walk by the wall time since the last frame, within a bounded share of the
     /// frame: 6 ms at 60 Hz, up to 40 % of a slower frame (software rendering), never more than
     /// 40 ms, so the page always stays responsive.
@@ -787,120 +495,42 @@ impl TunerApp {
         }
     }
 
-    /// The panels: top bar and status, parameters on the left, plots at the bottom, the scene
-    /// and the phase plot in the middle. Panels are not filled: the clear colour is the panel
-    /// colour (see `clear_color`), which saves a whole-window fill per frame, a large share of a
-    /// frame in software rendering.
-    fn layout(&mut self, ui: &mut egui::Ui) -> panel::Changes {
-        let panel = egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT);
-        egui::Panel::top("top").frame(panel).show(ui, |ui| {
-            self.top_bar(ui);
-            self.status_line(ui);
-            timeline::bar(ui, &mut self.driver);
-        });
-        let mut changes = panel::Changes::default();
-        egui::Panel::left("params")
-            .frame(panel)
-            .resizable(true)
-            .default_size(340.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    self.notices_box(ui);
-                    if let Some(m) = experiment::show(ui, &mut self.driver) {
-                        self.toast(ui, m);
-                    }
-                    // The panel shows the parameters at the time being viewed; its edits become
-                    // events there (see Driver::edit).
-                    let before = self.driver.shown();
-                    let mut shown = before.clone();
-                    changes = panel::show(ui, &mut shown);
-                    if let Some(why) = self.driver.edit(&before, &shown) {
-                        changes.refused = Some(why);
-                    }
-                });
-            });
-        if self.show_plots {
-            egui::Panel::bottom("plots")
-                .frame(panel)
-                .resizable(true)
-                .default_size(420.0)
-                .show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| {
-                        let w = self.driver.walker();
-                        let lim = plots::Limits {
-                            f_clip: w.ctrl.params.height.f_clip,
-                            torque_limit: w.sim.params.torque_limit,
-                        };
-                        let span = plot_span(&self.driver);
-                        let ghost = self.driver.pinned.as_ref().map(|p| &p.history);
-                        plots::show(ui, &self.driver.history, ghost, &lim, 110.0, span);
-                    });
-                });
+    /// Advances a running CSV export by one frame's share.
+    fn export_step(&mut self, ctx: &egui::Context) {
+        if let Some(job) = self.export.as_mut() {
+            if let Some(msg) = job.step(EXPORT_BUDGET_S) {
+                self.export = None;
+                if msg.starts_with("saved") {
+                    self.messages.info(msg);
+                } else {
+                    self.messages.warn(msg);
+                }
+            }
+            ctx.request_repaint();
         }
-        egui::CentralPanel::default()
-            .frame(egui::Frame::central_panel(ui.style()).fill(SKY))
-            .show(ui, |ui| {
-                let full = ui.available_rect_before_wrap();
-                let phase_w = (full.width() * 0.32).clamp(180.0, 380.0).min(full.height());
-                // The phase plane at the top right and the live return map below it, or beside
-                // it (to its left) when the panel is too low for two squares.
-                let stacked = full.height() >= 2.0 * MIN_SIDE + 6.0;
-                let side = if stacked {
-                    phase_w.min((full.height() - 6.0) * 0.5)
-                } else {
-                    phase_w.min(full.height())
-                };
-                let right = if stacked {
-                    phase_w
-                } else {
-                    2.0 * phase_w + 6.0
-                };
-                let scene_rect = egui::Rect::from_min_max(
-                    full.min,
-                    egui::pos2(full.max.x - right - 6.0, full.max.y),
-                );
-                let phase_rect = egui::Rect::from_min_size(
-                    egui::pos2(full.max.x - phase_w, full.min.y),
-                    egui::vec2(phase_w, side),
-                );
-                let map_rect = if stacked {
-                    egui::Rect::from_min_size(
-                        egui::pos2(full.max.x - phase_w, phase_rect.max.y + 6.0),
-                        egui::vec2(phase_w, side),
-                    )
-                } else {
-                    egui::Rect::from_min_size(
-                        egui::pos2(full.max.x - 2.0 * phase_w - 6.0, full.min.y),
-                        egui::vec2(phase_w, side),
-                    )
-                };
-                self.scene(ui, scene_rect);
-                self.phase_plot(ui, phase_rect);
-                let steps = &self.driver.walker().metrics.steps;
-                self.return_map.show(ui, map_rect, steps);
-                ui.allocate_rect(full, egui::Sense::hover());
-            });
-        changes
     }
 
-    /// Says why a panel edit was refused (the driver applied the others in `layout`).
-    fn apply_changes(&mut self, ui: &egui::Ui, changes: &panel::Changes) {
+    /// Says why a panel edit was refused or changed (the driver applied the edits in the panel).
+    fn apply_changes(&mut self, changes: &panel::Changes) {
         if let Some(why) = &changes.refused {
-            self.toast(ui, format!("not applied: {why}"));
+            self.messages.warn(format!("not applied: {why}"));
+        }
+        if let Some(what) = &changes.clamped {
+            self.messages.warn(what.clone());
         }
     }
 
-    /// The Robustness view's frame: follow the preset, draw the window, open a clicked cell.
+    /// The Robustness view's frame: follow the preset, draw its window, open a clicked cell.
     fn robustness(&mut self, ui: &egui::Ui, now_s: f64) {
         self.map.tick(now_s, &self.driver.preset);
         if let Some(results) = self.map.window(ui.ctx(), &self.driver.preset) {
             let fp = self.map.fingerprint().unwrap_or_default();
             let msg = download::save_results(&fp, &results);
-            self.toast(ui, msg);
+            self.messages.info(msg);
         }
         if let Some(c) = self.map.open_request.take() {
             if let Err(e) = self.open_map_cell(c) {
-                self.toast(ui, e);
+                self.messages.warn(e);
             }
         }
         if self.map.running() {
@@ -937,24 +567,19 @@ impl TunerApp {
     }
 }
 
-impl eframe::App for TunerApp {
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+impl TunerApp {
+    /// One frame, everything but the platform's part (the tests run it headless).
+    fn frame(&mut self, ui: &mut egui::Ui) {
         let t0 = Instant::now();
-        let _ = &frame; // only the native statistics read it
         let now_s = ui.input(|i| i.time);
-        let map_now = self.now_s();
-        if self
-            .toast
-            .as_ref()
-            .is_some_and(|(_, t)| now_s - t > TOAST_S)
-        {
-            self.toast = None;
-        }
+        self.messages.tick(now_s);
         self.follow_url();
         self.keyboard(ui);
         self.simulate();
+        self.export_step(ui.ctx());
+        let map_now = self.now_s();
         let changes = self.layout(ui);
-        self.apply_changes(ui, &changes);
+        self.apply_changes(&changes);
         self.robustness(ui, map_now);
         self.analyses(ui, map_now);
         // While the mouse pulls, the fragment grows by 20 events a second: it is written once
@@ -969,6 +594,41 @@ impl eframe::App for TunerApp {
             );
         }
         self.update_stats(t0.elapsed().as_secs_f64() * 1000.0);
+        if self.driver.playing
+            || self.driver.pull.is_some()
+            || self.driver.pinned.as_ref().is_some_and(|p| !p.done())
+            || self.messages.active(now_s)
+            || self.export.is_some()
+        {
+            ui.ctx().request_repaint();
+        }
+    }
+}
+
+/// The fragment the URL and Copy link carry: the run, and run A when one is pinned.
+fn share_fragment(d: &Driver) -> String {
+    match &d.pinned {
+        Some(p) => comparison_fragment(&d.preset, &p.preset),
+        None => fragment(&d.preset),
+    }
+}
+
+/// Pins a link's comparison run (`a=`), with a notice when it cannot run.
+fn pin_from_link(d: &mut Driver, other: Option<Preset>, notices: &mut Vec<Notice>) {
+    if let Some(a) = other {
+        if let Err(e) = d.pin_preset(a) {
+            notices.push(Notice {
+                key: "a".into(),
+                message: format!("a: the compared run cannot start: {e}; no comparison"),
+            });
+        }
+    }
+}
+
+impl eframe::App for TunerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frame(ui);
+        let _ = &frame; // only the native statistics read it
         #[cfg(not(target_arch = "wasm32"))]
         if std::env::var_os("BIPED_STATS").is_some() && self.stats.frames % 20 == 0 {
             eprintln!(
@@ -980,16 +640,10 @@ impl eframe::App for TunerApp {
                 frame.info().cpu_usage
             );
         }
-        if self.driver.playing
-            || self.driver.pull.is_some()
-            || self.driver.pinned.as_ref().is_some_and(|p| !p.done())
-        {
-            ui.ctx().request_repaint();
-        }
     }
 
-    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        visuals.panel_fill.to_normalized_gamma_f32()
+    fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
+        BACKGROUND.to_normalized_gamma_f32()
     }
 
     #[cfg(target_arch = "wasm32")]

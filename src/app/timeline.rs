@@ -1,6 +1,6 @@
 //! The timeline bar: a slider over the whole run so far (the walker, its forces and every plot
 //! follow it), with a tick for every event, the time shown against the newest, and a way back to
-//! the newest sample. Keys: ← / → one control sample back / forward when paused, Home the start.
+//! the newest sample. Its keys (← → Home) are in [`super::keys`].
 
 use super::driver::Driver;
 use biped_core::events::Action;
@@ -67,21 +67,5 @@ fn ticks(ui: &egui::Ui, rect: &egui::Rect, d: &Driver, head: f64) {
             ],
             egui::Stroke::new(2.0, c),
         );
-    }
-}
-
-/// ← / → / Home (when the keyboard is not in a text field).
-pub fn keys(ui: &egui::Ui, d: &mut Driver) {
-    let (left, home) = ui.input(|i| {
-        (
-            i.key_pressed(egui::Key::ArrowLeft),
-            i.key_pressed(egui::Key::Home),
-        )
-    });
-    if left {
-        d.step_back();
-    }
-    if home {
-        d.home();
     }
 }
