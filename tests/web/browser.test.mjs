@@ -214,8 +214,10 @@ for (const backend of BACKENDS) {
         await page.mouse.down();
         await page.mouse.move(tx + 12, ty, { steps: 3 });
         await until(page, () => JSON.parse(window.biped.state()).pulling === true, null, 'the pull to start');
-        await page.evaluate(() => window.biped.play(true));
+        // The pull began at the paused time: its first push is there (read before playing on,
+        // or a frame may already have advanced the walk).
         const tPoke = (await state(page)).time_s;
+        await page.evaluate(() => window.biped.play(true));
         for (let i = 0; i < 6; i++) {
           await page.mouse.move(tx + 30 + 4 * i, ty - 5, { steps: 2 });
           await sleep(150);
