@@ -2,37 +2,12 @@
 //! print one JSON object, write their files, replay as share links, and refuse bad input with
 //! exit code 2 and one line. Small cases, so the file runs in seconds.
 
-use std::process::Command;
+mod common;
 
-fn biped(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn json(out: &str) -> serde_json::Value {
-    assert_eq!(out.lines().count(), 1, "one line of JSON: {out}");
-    serde_json::from_str(out).expect("JSON")
-}
-
-fn assert_clean_error(code: i32, err: &str, needle: &str) {
-    assert_eq!(code, 2, "exit code for: {err}");
-    assert!(err.contains(needle), "'{needle}' not in: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.starts_with("biped: "), "{err}");
-}
+use common::{assert_one_line_error, biped, json};
 
 fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("biped-analysis-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::tmp("analysis", name)
 }
 
 #[test]
@@ -94,11 +69,11 @@ fn push_recovery_finds_thresholds_that_replay() {
 #[test]
 fn push_recovery_refuses_bad_input() {
     let (c, _, e) = biped(&["push-recovery", "--phases", "0"]);
-    assert_clean_error(c, &e, "--phases");
+    assert_one_line_error(c, &e, "--phases");
     let (c, _, e) = biped(&["push-recovery", "--duration", "-1"]);
-    assert_clean_error(c, &e, "--duration");
+    assert_one_line_error(c, &e, "--duration");
     let (c, _, e) = biped(&["push-recovery", "--preset", "nope"]);
-    assert_clean_error(c, &e, "unknown preset");
+    assert_one_line_error(c, &e, "unknown preset");
     let (c, _, e) = biped(&[
         "push-recovery",
         "--walk-after",
@@ -106,7 +81,7 @@ fn push_recovery_refuses_bad_input() {
         "--settled-window",
         "5",
     ]);
-    assert_clean_error(c, &e, "--settled-window");
+    assert_one_line_error(c, &e, "--settled-window");
 }
 
 #[test]
@@ -167,11 +142,11 @@ fn stability_on_rough_terrain_reports_the_spread_instead() {
 #[test]
 fn stability_refuses_bad_input() {
     let (c, _, e) = biped(&["stability", "--settle-steps", "1"]);
-    assert_clean_error(c, &e, "--settle-steps");
+    assert_one_line_error(c, &e, "--settle-steps");
     let (c, _, e) = biped(&["stability", "--preset", "v=1&preset=flat&e=3:push=20,0,0.1"]);
-    assert_clean_error(c, &e, "events");
+    assert_one_line_error(c, &e, "events");
     let (c, _, e) = biped(&["stability", "--set", "kv=abc"]);
-    assert_clean_error(c, &e, "kv");
+    assert_one_line_error(c, &e, "kv");
 }
 
 #[test]
@@ -214,5 +189,5 @@ fn ground_study_cells_are_runs_that_replay() {
     }
     let _ = std::fs::remove_dir_all(&dir);
     let (c, _, e) = biped(&["ground", "--kn", "1e6"]);
-    assert_clean_error(c, &e, "--kn");
+    assert_one_line_error(c, &e, "--kn");
 }

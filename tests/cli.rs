@@ -1,31 +1,9 @@
 //! The `biped` command line as a user runs it: outputs, files, and bad input (exit code 2 with
 //! one clear line per problem, never a panic).
 
-use std::process::Command;
+mod common;
 
-fn biped(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn assert_clean_error(code: i32, err: &str, needle: &str) {
-    assert_eq!(code, 2, "exit code for: {err}");
-    assert!(err.contains(needle), "'{needle}' not in: {err}");
-    assert!(
-        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-        "{err}"
-    );
-    for line in err.lines() {
-        assert!(line.starts_with("biped: "), "unprefixed line: {line}");
-    }
-}
+use common::{assert_clean_error, biped};
 
 #[test]
 fn model_prints_the_dynamics_of_table2() {

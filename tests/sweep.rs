@@ -1,33 +1,13 @@
 //! `biped sweep` as a user runs it: the files it writes, shards that merge into exactly the
 //! single-process files, and bad input (exit code 2, one line).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn biped(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String) {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_biped"));
-    c.args(args);
-    for v in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_COUNT",
-        "SLURM_ARRAY_TASK_MIN",
-        "JOB_COMPLETION_INDEX",
-    ] {
-        c.env_remove(v);
-    }
-    c.envs(env.iter().copied());
-    let out = c.output().expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{assert_one_line_error, biped_env};
+use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("biped-sweep-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::tmp("sweep-test", name)
 }
 
 /// A small sweep: 3 × 2 cells on random steps with 2 seeds (12 runs of 2 s), one invalid cell
@@ -51,7 +31,7 @@ fn sweep(out: &Path, extra: &[&str], env: &[(&str, &str)]) -> serde_json::Value 
     args.extend_from_slice(extra);
     let o = out.to_str().unwrap();
     args.extend_from_slice(&["--out", o]);
-    let (code, stdout, err) = biped(&args, env);
+    let (code, stdout, err) = biped_env(&args, env);
     assert_eq!(code, 0, "{err}");
     assert_eq!(stdout.lines().count(), 1, "one JSON line: {stdout}");
     serde_json::from_str(&stdout).unwrap()
@@ -88,7 +68,7 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
     assert!(bad["error"].as_str().unwrap().contains("fmin"), "{bad}");
     let good = &rows[4];
     assert_eq!(good["valid"], true);
-    let (code, out, err) = biped(&["run", "--preset", good["link"].as_str().unwrap()], &[]);
+    let (code, out, err) = biped_env(&["run", "--preset", good["link"].as_str().unwrap()], &[]);
     assert_eq!(code, 0, "{err}");
     let run: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(run["trace_hash"], good["trace_hash"]);
@@ -139,7 +119,7 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
     let merged = tmp("merged");
     let m = merged.to_str().unwrap();
     // Order of the shard directories does not matter.
-    let (code, out, err) = biped(
+    let (code, out, err) = biped_env(
         &[
             "sweep",
             "merge",
@@ -163,7 +143,7 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
     }
 
     // Merge refuses a missing shard, a repeated one, and a shard of another sweep.
-    let (code, _, err) = biped(
+    let (code, _, err) = biped_env(
         &[
             "sweep",
             "merge",
@@ -174,8 +154,8 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
         ],
         &[],
     );
-    assert_clean_error(code, &err, "missing shard(s) 2 of 3");
-    let (code, _, err) = biped(
+    assert_one_line_error(code, &err, "missing shard(s) 2 of 3");
+    let (code, _, err) = biped_env(
         &[
             "sweep",
             "merge",
@@ -187,10 +167,10 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
         ],
         &[],
     );
-    assert_clean_error(code, &err, "given twice");
+    assert_one_line_error(code, &err, "given twice");
     let other = tmp("other");
     let o = other.to_str().unwrap();
-    let (code, _, err) = biped(
+    let (code, _, err) = biped_env(
         &[
             "sweep",
             "--axis",
@@ -205,7 +185,7 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
         &[],
     );
     assert_eq!(code, 0, "{err}");
-    let (code, _, err) = biped(
+    let (code, _, err) = biped_env(
         &[
             "sweep",
             "merge",
@@ -217,20 +197,10 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
         ],
         &[],
     );
-    assert_clean_error(code, &err, "is from another sweep");
+    assert_one_line_error(code, &err, "is from another sweep");
     for d in dirs.iter().chain([&single, &one, &merged, &other]) {
         let _ = std::fs::remove_dir_all(d);
     }
-}
-
-fn assert_clean_error(code: i32, err: &str, needle: &str) {
-    assert_eq!(code, 2, "exit code for: {err}");
-    assert!(err.contains(needle), "'{needle}' not in: {err}");
-    assert_eq!(err.lines().count(), 1, "one line: {err}");
-    assert!(
-        err.starts_with("biped: ") && !err.contains("panicked"),
-        "{err}"
-    );
 }
 
 #[test]
@@ -265,10 +235,10 @@ fn bad_sweeps_exit_2_with_one_line() {
         let mut a = vec!["sweep"];
         a.extend(args.iter().copied());
         a.extend(["--out", o]);
-        let (code, _, err) = biped(&a, &[]);
-        assert_clean_error(code, &err, needle);
+        let (code, _, err) = biped_env(&a, &[]);
+        assert_one_line_error(code, &err, needle);
     }
-    let (code, _, err) = biped(&["sweep", "merge", "--out", o, "/nonexistent-dir"], &[]);
-    assert_clean_error(code, &err, "sweep.json");
+    let (code, _, err) = biped_env(&["sweep", "merge", "--out", o, "/nonexistent-dir"], &[]);
+    assert_one_line_error(code, &err, "sweep.json");
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -1,6 +1,7 @@
 //! "Download results" (a robustness map's rows): in the browser a file download, natively a
 //! file in the working directory. Returns a line for the status line. ("Download CSV", the
-//! recorded trace, is formatted over several frames: [`super::export`].)
+//! recorded trace, is formatted over several frames by [`super::export`], which hands its
+//! parts to the same browser download.)
 
 /// Saves a robustness map's `results.jsonl`; the message says where, or why not.
 pub fn save_results(fingerprint: &str, text: &str) -> String {
@@ -21,15 +22,22 @@ fn write(name: &str, csv: &str, _mime: &str) -> Result<String, String> {
 }
 
 #[cfg(target_arch = "wasm32")]
-fn write(name: &str, csv: &str, mime: &str) -> Result<String, String> {
+fn write(name: &str, text: &str, mime: &str) -> Result<String, String> {
+    let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(text));
+    offer(name, &parts, mime)
+}
+
+/// Offers the strings of `parts`, joined, as a file download named `name` (a Blob URL clicked
+/// through an anchor, then revoked); returns the name.
+#[cfg(target_arch = "wasm32")]
+pub fn offer(name: &str, parts: &js_sys::Array, mime: &str) -> Result<String, String> {
     use wasm_bindgen::JsCast;
     let err = |e: wasm_bindgen::JsValue| format!("{e:?}");
     let window = web_sys::window().ok_or("no window")?;
     let document = window.document().ok_or("no document")?;
-    let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(csv));
     let opts = web_sys::BlobPropertyBag::new();
     opts.set_type(mime);
-    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts).map_err(err)?;
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(parts, &opts).map_err(err)?;
     let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
     let a: web_sys::HtmlAnchorElement = document
         .create_element("a")

@@ -163,25 +163,7 @@ impl Sink {
     }
 
     fn finish(&mut self, name: &str) -> Result<String, String> {
-        use wasm_bindgen::JsCast;
-        let err = |e: wasm_bindgen::JsValue| format!("{e:?}");
-        let window = web_sys::window().ok_or("no window")?;
-        let document = window.document().ok_or("no document")?;
-        let opts = web_sys::BlobPropertyBag::new();
-        opts.set_type("text/csv");
-        let blob =
-            web_sys::Blob::new_with_str_sequence_and_options(&self.parts, &opts).map_err(err)?;
-        let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
-        let a: web_sys::HtmlAnchorElement = document
-            .create_element("a")
-            .map_err(err)?
-            .dyn_into()
-            .map_err(|_| "not an anchor".to_string())?;
-        a.set_href(&url);
-        a.set_download(name);
-        a.click();
-        let _ = web_sys::Url::revoke_object_url(&url);
-        Ok(name.to_string())
+        super::download::offer(name, &self.parts, "text/csv")
     }
 }
 

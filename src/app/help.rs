@@ -21,8 +21,7 @@ enum Place {
 
 /// What each region is, for the overlay.
 const REGIONS: &[(&str, Place, &str)] = &[
-    ("toolbar", Place::Below, "Toolbar: built-in presets, play / pause (Space), one control sample (→), restart (R), simulation speed, undo / redo of edits (Ctrl+Z / Ctrl+Shift+Z), the share link, the trace as CSV, plots on / off (P), the robustness map and the push test (each its own window)."),
-    ("timeline", Place::Below, "Timeline: the whole run so far; drag to see any time (the walker, forces and plots follow), ← → one control sample, Home the start. An edit or a push at a past time forks the run there; ticks mark the events."),
+    ("toolbar", Place::Below, "Toolbar: built-in presets, play / pause (Space), one control sample (→), restart (R), simulation speed, undo / redo of edits (Ctrl+Z / Ctrl+Shift+Z), the share link, the trace as CSV, plots on / off (P), the robustness map and the push test (each its own window). Under it the timeline: drag to see any time of the run (walker, forces and plots follow); an edit or a push there forks the run."),
     ("params", Place::InsideBottom, "Parameters of the run, grouped by the paper's sections. Drag a slider (Shift: ten times finer), or click it and use ← →; ▲ under a slider marks the paper preset's value, ↺ returns to this preset's default. A typed value outside the valid range is clamped and the status line says so."),
     ("phase", Place::Inside, "Phase plane of the hip's horizontal motion relative to the support foot (Fig. 5): position against speed over the last 3 s, newest darkest; the red dot is now."),
     ("return map", Place::Inside, "Return map: the hip speed at the middle support moment of step n against step n+1, a point per step (older lighter), the diagonal, and in red the fixed point of the step-to-step map where the terrain allows one (biped stability), with its largest |multiplier|."),

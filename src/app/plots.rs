@@ -219,18 +219,25 @@ fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span) -> [Def<'a>; 5] {
             y_label: "F_x (N)",
             unit: "N",
             min_span: 100.0,
-            traces: vec![
-                solid("F_x support", &h.fx, BLUE, span),
-                Trace {
-                    style: Style::Thin,
-                    ..solid("±μ F_y", &h.fx_max, RED, span)
-                },
-                Trace {
-                    style: Style::Thin,
-                    ..solid("", &h.fx_min, RED, span)
-                },
-                solid("push on the torso, x", &h.f_ext, PUSH, span),
-            ],
+            traces: {
+                let mut v = vec![
+                    solid("F_x support", &h.fx, BLUE, span),
+                    Trace {
+                        style: Style::Thin,
+                        ..solid("±μ F_y", &h.fx_max, RED, span)
+                    },
+                    Trace {
+                        style: Style::Thin,
+                        ..solid("", &h.fx_min, RED, span)
+                    },
+                ];
+                // The push only where there is one in view: a zero line over F_x hides it.
+                let push = solid("push on the torso, x", &h.f_ext, PUSH, span);
+                if push.pts.iter().any(|p| p.y != 0.0) {
+                    v.push(push);
+                }
+                v
+            },
             rules: vec![],
         },
         Def {

@@ -121,7 +121,8 @@ pub fn run(a: GroundArgs) -> Result<(), CliError> {
             .collect::<Result<Vec<_>, CliError>>()
     })?;
     let summary = ground::summarise(&base, &grid, &td, &cells, &generalisation);
-    let mut json = serde_json::to_value(&summary)?;
+    let json = serde_json::to_value(&summary)?;
+    let mut written = None;
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
@@ -148,15 +149,9 @@ pub fn run(a: GroundArgs) -> Result<(), CliError> {
         let png = dir.join("ground.png");
         analysis_figures::ground(&png, &summary, &cells).map_err(CliError)?;
         files.push(png.display().to_string());
-        if let Some(o) = json.as_object_mut() {
-            o.insert("files".into(), files.into());
-        }
+        written = Some(files);
     }
-    if let Some(o) = json.as_object_mut() {
-        o.insert("wall_s".into(), t0.elapsed().as_secs_f64().into());
-    }
-    println!("{}", serde_json::to_string(&json)?);
-    Ok(())
+    super::print_report(json, written, t0)
 }
 
 /// The generalisation cases (the README's, on the built-in presets whatever the base) on one

@@ -54,6 +54,23 @@ enum Command {
 }
 
 /// A rayon pool of `jobs` threads (default: every core).
+/// Prints an analysis command's one JSON object: `json` with the files it wrote (when it wrote
+/// any) and its wall time.
+pub(crate) fn print_report(
+    mut json: serde_json::Value,
+    files: Option<Vec<String>>,
+    t0: std::time::Instant,
+) -> Result<(), CliError> {
+    if let Some(o) = json.as_object_mut() {
+        if let Some(f) = files {
+            o.insert("files".into(), f.into());
+        }
+        o.insert("wall_s".into(), t0.elapsed().as_secs_f64().into());
+    }
+    println!("{}", serde_json::to_string(&json)?);
+    Ok(())
+}
+
 pub(crate) fn thread_pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
     let jobs = match jobs {
         Some(0) => return Err(CliError("--jobs: N = 0: give at least one thread".into())),

@@ -73,7 +73,8 @@ pub fn run(a: PushArgs) -> Result<(), CliError> {
         })
         .map_err(|e| CliError(format!("push-recovery: {e}")))?;
     let report = push::report(&prep, &searches)?;
-    let mut json = serde_json::to_value(&report)?;
+    let json = serde_json::to_value(&report)?;
+    let mut files = None;
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
@@ -82,16 +83,7 @@ pub fn run(a: PushArgs) -> Result<(), CliError> {
         let path = dir.join("push.json");
         std::fs::write(&path, serde_json::to_string_pretty(&json)? + "\n")
             .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
-        if let Some(o) = json.as_object_mut() {
-            o.insert(
-                "files".into(),
-                vec![path.display().to_string(), png.display().to_string()].into(),
-            );
-        }
+        files = Some(vec![path.display().to_string(), png.display().to_string()]);
     }
-    if let Some(o) = json.as_object_mut() {
-        o.insert("wall_s".into(), t0.elapsed().as_secs_f64().into());
-    }
-    println!("{}", serde_json::to_string(&json)?);
-    Ok(())
+    super::print_report(json, files, t0)
 }

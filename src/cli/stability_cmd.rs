@@ -59,7 +59,8 @@ pub fn run(a: StabilityArgs) -> Result<(), CliError> {
         }
         e => CliError(format!("stability: {e}")),
     })?;
-    let mut json = serde_json::to_value(&report)?;
+    let json = serde_json::to_value(&report)?;
+    let mut written = None;
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
@@ -81,13 +82,7 @@ pub fn run(a: StabilityArgs) -> Result<(), CliError> {
         std::fs::write(&path, serde_json::to_string_pretty(&json)? + "\n")
             .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
         files.insert(0, path.display().to_string());
-        if let Some(o) = json.as_object_mut() {
-            o.insert("files".into(), files.into());
-        }
+        written = Some(files);
     }
-    if let Some(o) = json.as_object_mut() {
-        o.insert("wall_s".into(), t0.elapsed().as_secs_f64().into());
-    }
-    println!("{}", serde_json::to_string(&json)?);
-    Ok(())
+    super::print_report(json, written, t0)
 }

@@ -20,6 +20,7 @@ import {
   decodePng,
   firstDifference,
   launch,
+  openApp,
   sleep,
   startServer,
 } from './common.mjs';
@@ -45,22 +46,7 @@ before(async () => {
 after(() => server?.stop());
 
 /** A fresh context and page at the site (with HASH), recording every error it reports. */
-async function openPage(browser, hash = '', { route } = {}) {
-  const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
-  if (route) await route(context);
-  const page = await context.newPage();
-  const errors = [];
-  page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(`console.error: ${m.text()}`);
-  });
-  page.on('pageerror', (e) => errors.push(`uncaught: ${e.message}`));
-  page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} (${r.failure()?.errorText})`));
-  page.on('response', (r) => {
-    if (r.status() >= 400) errors.push(`HTTP ${r.status()}: ${r.url()}`);
-  });
-  await page.goto(server.url + (hash ? `#${hash}` : ''), { waitUntil: 'load' });
-  return { page, context, errors };
-}
+const openPage = (browser, hash = '', { route } = {}) => openApp(browser, server.url, hash, { viewport: VIEWPORT, route });
 
 const state = async (page) => JSON.parse(await page.evaluate(() => window.biped.state()));
 

@@ -278,10 +278,12 @@ export function changedPixels(a, b, rect) {
 
 /**
  * A fresh context and page at SERVER_URL (with HASH) of the given VIEWPORT and device scale,
- * recording every error it reports.
+ * recording every error it reports (console errors, uncaught exceptions, failed requests, HTTP
+ * errors). ROUTE(context), if given, installs request routes before the page opens.
  */
-export async function openApp(browser, serverUrl, hash = '', { viewport = { width: 1280, height: 800 }, scale = 1 } = {}) {
+export async function openApp(browser, serverUrl, hash = '', { viewport = { width: 1280, height: 800 }, scale = 1, route } = {}) {
   const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
+  if (route) await route(context);
   const page = await context.newPage();
   const errors = [];
   page.on('console', (m) => {
@@ -289,6 +291,9 @@ export async function openApp(browser, serverUrl, hash = '', { viewport = { widt
   });
   page.on('pageerror', (e) => errors.push(`uncaught: ${e.message}`));
   page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()} (${r.failure()?.errorText})`));
+  page.on('response', (r) => {
+    if (r.status() >= 400) errors.push(`HTTP ${r.status()}: ${r.url()}`);
+  });
   await page.goto(serverUrl + (hash ? `#${hash}` : ''), { waitUntil: 'load' });
   return { page, context, errors };
 }
