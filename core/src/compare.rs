@@ -67,76 +67,51 @@ fn msm_spread(s: &Summary) -> Option<f64> {
         .map(|(hi, lo)| hi - lo)
 }
 
+/// How a numeric row reads its value from a summary.
+type Pick = fn(&Summary) -> Option<f64>;
+
+/// The numeric rows of the table, in order: key, label, unit, value.
+const NUMERIC_ROWS: &[(&str, &str, &str, Pick)] = &[
+    ("t_end_s", "time", "s", |s| Some(s.t_end_s)),
+    ("steps", "steps", "", |s| Some(s.steps as f64)),
+    ("distance_m", "distance", "m", |s| Some(s.distance_m)),
+    ("msm_speed_mean_mps", "MSM speed, mean", "m/s", |s| {
+        s.msm_speed_mean_mps
+    }),
+    (
+        "msm_spread_mps",
+        "MSM speed, spread (max − min)",
+        "m/s",
+        msm_spread,
+    ),
+    ("fy_max_n", "peak F_y", "N", |s| Some(s.fy_max_n)),
+    ("torso_max_abs_rad", "torso, max |θ|", "rad", |s| {
+        Some(s.torso_max_abs_rad)
+    }),
+    (
+        "torso_max_abs_recent_rad",
+        "torso, max |θ| last 5 s",
+        "rad",
+        |s| Some(s.torso_max_abs_recent_rad),
+    ),
+    ("rebounds", "rebounds", "", |s| Some(s.rebounds as f64)),
+];
+
 /// The table of run A against run B: time reached, steps, distance, MSM speed mean and spread,
 /// peak vertical force, torso excursion (whole walk and last window), rebounds, fell.
 pub fn compare(a: &Summary, b: &Summary) -> Comparison {
-    let rows = vec![
-        num("t_end_s", "time", "s", Some(a.t_end_s), Some(b.t_end_s)),
-        num(
-            "steps",
-            "steps",
-            "",
-            Some(a.steps as f64),
-            Some(b.steps as f64),
-        ),
-        num(
-            "distance_m",
-            "distance",
-            "m",
-            Some(a.distance_m),
-            Some(b.distance_m),
-        ),
-        num(
-            "msm_speed_mean_mps",
-            "MSM speed, mean",
-            "m/s",
-            a.msm_speed_mean_mps,
-            b.msm_speed_mean_mps,
-        ),
-        num(
-            "msm_spread_mps",
-            "MSM speed, spread (max − min)",
-            "m/s",
-            msm_spread(a),
-            msm_spread(b),
-        ),
-        num(
-            "fy_max_n",
-            "peak F_y",
-            "N",
-            Some(a.fy_max_n),
-            Some(b.fy_max_n),
-        ),
-        num(
-            "torso_max_abs_rad",
-            "torso, max |θ|",
-            "rad",
-            Some(a.torso_max_abs_rad),
-            Some(b.torso_max_abs_rad),
-        ),
-        num(
-            "torso_max_abs_recent_rad",
-            "torso, max |θ| last 5 s",
-            "rad",
-            Some(a.torso_max_abs_recent_rad),
-            Some(b.torso_max_abs_recent_rad),
-        ),
-        num(
-            "rebounds",
-            "rebounds",
-            "",
-            Some(a.rebounds as f64),
-            Some(b.rebounds as f64),
-        ),
-        Row {
-            key: "fell",
-            label: "fell",
-            unit: "",
-            a: Some(Cell::Flag(a.fell)),
-            b: Some(Cell::Flag(b.fell)),
-            diff: None,
-        },
-    ];
+    let mut rows: Vec<Row> = NUMERIC_ROWS
+        .iter()
+        .map(|&(key, label, unit, pick)| num(key, label, unit, pick(a), pick(b)))
+        .collect();
+    rows.push(Row {
+        key: "fell",
+        label: "fell",
+        unit: "",
+        a: Some(Cell::Flag(a.fell)),
+        b: Some(Cell::Flag(b.fell)),
+        diff: None,
+    });
     Comparison {
         rows,
         a_trace_hash: a.trace_hash.clone(),

@@ -236,13 +236,10 @@ impl History {
             + self.trail.bytes()
     }
 
-    /// The phase trail of the [`TRAIL_S`] seconds up to `t`.
-    pub fn trail_until(&self, t: f64) -> Vec<[f64; 2]> {
-        self.trail
-            .range(t - TRAIL_S, t)
-            .iter()
-            .map(|x| x.p)
-            .collect()
+    /// The phase trail of the [`TRAIL_S`] seconds up to `t` (a slice of the log: nothing is
+    /// copied per frame).
+    pub fn trail_until(&self, t: f64) -> &[TrailPoint] {
+        self.trail.range(t - TRAIL_S, t)
     }
 
     /// Adds one control sample.

@@ -314,13 +314,12 @@ impl TunerApp {
     /// The phase plane of the hip's horizontal motion (Fig. 5), the last 3 s up to the time
     /// viewed.
     fn phase_plot(&mut self, ui: &mut egui::Ui, rect: Rect) {
-        let trail_pts = self.driver.history.trail_until(self.driver.walker().time());
-        let trail = &trail_pts[..];
+        let trail = self.driver.history.trail_until(self.driver.walker().time());
         let mut x_lo: f64 = -0.3;
         let mut x_hi: f64 = 0.3;
         let mut v_lo: f64 = -0.2;
         let mut v_hi: f64 = 1.5;
-        for p in trail {
+        for p in trail.iter().map(|t| t.p) {
             x_lo = x_lo.min(p[0]);
             x_hi = x_hi.max(p[0]);
             v_lo = v_lo.min(p[1]);
@@ -338,6 +337,7 @@ impl TunerApp {
         geometry::phase(
             &mut mesh,
             trail,
+            |t| t.p,
             bounds,
             size,
             Color32::from_rgb(40, 90, 200),

@@ -324,12 +324,13 @@ pub fn scene(mesh: &mut Mesh, s: &SceneInput, half_width: f64) {
     }
 }
 
-/// The phase plot of the hip's horizontal motion: `trail` (x_hip, ẋ_hip) oldest first, faded
-/// with age, in a viewport of `size` points showing `[x0, x1] × [v0, v1]`. The mesh must be
+/// The phase plot of the hip's horizontal motion: `trail`, whose points `at` reads as (x_hip,
+/// ẋ_hip), oldest first, faded with age, in a viewport of `size` points showing `[x0, x1] × [v0, v1]`. The mesh must be
 /// `Mesh::new([w/2, h/2], 1.0)`: its world units are the viewport's points.
-pub fn phase(
+pub fn phase<T>(
     mesh: &mut Mesh,
-    trail: &[[f64; 2]],
+    trail: &[T],
+    at: impl Fn(&T) -> [f64; 2],
     bounds: [f64; 4],
     size: [f32; 2],
     color: Color32,
@@ -357,9 +358,9 @@ pub fn phase(
     let min_step = 1.5 * mesh.per_point;
     let mut last_drawn = 0;
     for i in 1..n {
-        let (a, b) = (map(trail[last_drawn]), map(trail[i]));
+        let (a, b) = (map(at(&trail[last_drawn])), map(at(&trail[i])));
         // Role exchanges make x_hip jump: no line across them.
-        if (trail[i][0] - trail[i - 1][0]).abs() > 0.05 {
+        if (at(&trail[i])[0] - at(&trail[i - 1])[0]).abs() > 0.05 {
             last_drawn = i;
             continue;
         }
@@ -371,6 +372,6 @@ pub fn phase(
         last_drawn = i;
     }
     if let Some(last) = trail.last() {
-        mesh.disc(map(*last), 5.0, Color32::from_rgb(200, 30, 30));
+        mesh.disc(map(at(last)), 5.0, Color32::from_rgb(200, 30, 30));
     }
 }
