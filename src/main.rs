@@ -14,7 +14,10 @@ fn main() -> eframe::Result {
     eframe::run_native(
         "biped-tuner",
         options,
-        Box::new(|cc| Ok(Box::new(biped::app::TunerApp::new(cc)))),
+        Box::new(|cc| {
+            let why = "the desktop build draws with wgpu".to_string();
+            Ok(Box::new(biped::app::TunerApp::new(cc, why)))
+        }),
     )
 }
 

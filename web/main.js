@@ -5,7 +5,7 @@
 // nor WebGL2 (start() rejects) and a panic inside the app each show a readable message in the
 // page, with the details in the console.
 
-import { MapPool } from './map-workers.js';
+import { JobPool } from './job-workers.js';
 
 const GLUE = new URL('../pkg/biped.js', import.meta.url).href;
 const PANIC_POLL_MS = 500;
@@ -80,6 +80,10 @@ window.biped = {
   play: (on = true) => call(undefined, (h) => h.play(Boolean(on))),
   /** Restart with the current parameters. */
   reset: () => call(undefined, (h) => h.reset()),
+  /** Runs a command by name (as commands() lists them: step, step_back, home, undo, …); false for an unknown one. */
+  command: (name) => call(false, (h) => h.command_named(String(name))),
+  /** The commands as a JSON string: [{name, label, keys, description, enabled}]. */
+  commands: () => call('[]', (h) => h.commands()),
   /** The share link of what is loaded. */
   link: () => call('', (h) => h.link()),
   /**
@@ -113,10 +117,24 @@ window.biped = {
   events: () => call('[]', (h) => h.events()),
   /** A push of ix, iy N·s over dur s (default 0.1) at the time viewed; returns "" or why not. */
   push: (ix, iy, dur = 0.1) => call('the app has not started', (h) => h.push(Number(ix), Number(iy), Number(dur))),
+  /** Record live edits as timed events (true) or make them the run's own values (false, the default). */
+  record_events: (on = true) => call(undefined, (h) => h.record_events(Boolean(on))),
+  /** Fork at the time shown (true): the next edit there is an event of a new run B; false: not. */
+  fork: (on = true) => call(undefined, (h) => h.fork(Boolean(on))),
   /** "Pin as A": keep this run for comparison; returns "" or why not. */
   pin: () => call('the app has not started', (h) => h.pin()),
   /** Drop run A. */
   unpin: () => call(undefined, (h) => h.unpin()),
+  /** The run library as a JSON string: {runs: [{index, name, link, shown, done}], columns, window_s, rows: [{key, label, unit, values}]}. */
+  library: () => call('{}', (h) => h.library()),
+  /** Keeps the current run in the library (kept across reloads) as NAME; "" or why not. */
+  library_add: (name) => call('the app has not started', (h) => h.library_add(String(name))),
+  /** Forgets run INDEX of the library; "" or why not. */
+  library_remove: (index) => call('the app has not started', (h) => h.library_remove(Number(index))),
+  /** Shows (true) or hides run INDEX of the library beside the current one; "" or why not. */
+  library_show: (index, on = true) => call('the app has not started', (h) => h.library_show(Number(index), Boolean(on))),
+  /** Opens run INDEX of the library as the current run; "" or why not. */
+  library_open: (index) => call('the app has not started', (h) => h.library_open(Number(index))),
   /** The A/B table as a JSON string, or "null" when nothing is pinned. */
   compare: () => call('null', (h) => h.compare()),
   /** Starts a robustness map from a JSON sweep definition; returns "" or why not. */
@@ -127,8 +145,15 @@ window.biped = {
   map_open: (index) => call('the app has not started', (h) => h.map_open(Number(index))),
   /** The map's results.jsonl so far (what "Download results" saves). */
   map_results: () => call('', (h) => h.map_results()),
-  /** Worker count and per-run times of the current map (benchmarks). */
+  /** Worker count and per-run times of the current map (benchmarks); the same as job_pool(). */
   map_pool: () => (pool ? pool.stats() : null),
+  /** The job pool: workers, the worker module's compile and instantiate times, per-run times by kind. */
+  job_pool: () => (pool ? pool.stats() : null),
+  /**
+   * The renderer for the next load: 'webgpu', 'webgl2' or 'auto' (kept in this browser's
+   * storage; ?renderer= in the address wins). Reloads the page with the same link.
+   */
+  renderer: (name) => setRenderer(String(name)),
   /** Starts the push test (biped push-recovery) on the preset shown, in the map's workers;
    * options as JSON or an object ({phases, duration_s, tolerance_mps, settle_steps,
    * walk_after_s, settled_window_s, resolution_ns}, all optional); "" or why not. */
@@ -252,13 +277,42 @@ function prepareWebGl2(canvas) {
   }
 }
 
-// WebGPU when the browser gives an adapter, else WebGL2 (the app picks its renderer from this).
-async function hasWebGpuAdapter() {
+const RENDERER_KEY = 'biped.renderer';
+
+function setRenderer(name) {
+  if (!['webgpu', 'webgl2', 'auto'].includes(name)) return `renderer: '${name}' is not webgpu, webgl2 or auto`;
+  safe(() => (name === 'auto' ? localStorage.removeItem(RENDERER_KEY) : localStorage.setItem(RENDERER_KEY, name)), null);
+  const url = new URL(location.href);
+  url.searchParams.delete('renderer');
+  location.replace(url.href);
+  return '';
+}
+
+// The renderer, and why: ?renderer=webgpu|webgl2 in the address, else the choice kept by
+// window.biped.renderer(), else WebGPU on a hardware adapter and WebGL2 otherwise. On a fallback
+// or software WebGPU adapter (SwiftShader, llvmpipe) the tuner's frame takes ~4× WebGL2's, so
+// WebGL2 is the default there.
+async function chooseRenderer() {
+  const asked = new URLSearchParams(location.search).get('renderer') || safe(() => localStorage.getItem(RENDERER_KEY), null);
+  let adapter = null;
   try {
-    return Boolean(navigator.gpu && (await navigator.gpu.requestAdapter()));
+    const gpu = /** @type {any} */ (navigator).gpu;
+    adapter = gpu ? await gpu.requestAdapter() : null;
   } catch {
-    return false;
+    adapter = null;
   }
+  const info = (adapter && adapter.info) || {};
+  const name = [info.vendor, info.architecture, info.device, info.description].filter(Boolean).join(' ') || 'unnamed';
+  if (asked === 'webgl2') return { webgpu: false, reason: 'WebGL2 as asked (renderer=webgl2)' };
+  if (asked === 'webgpu') {
+    return adapter
+      ? { webgpu: true, reason: `WebGPU as asked (renderer=webgpu), adapter: ${name}` }
+      : { webgpu: false, reason: 'WebGPU was asked for but the browser gives no adapter: WebGL2' };
+  }
+  if (!adapter) return { webgpu: false, reason: 'no WebGPU adapter: WebGL2' };
+  const software = adapter.isFallbackAdapter || info.isFallbackAdapter || /swiftshader|llvmpipe|lavapipe|software|basic render/i.test(name);
+  if (software) return { webgpu: false, reason: `software WebGPU adapter (${name}): WebGL2 draws this app faster there (renderer=webgpu to override)` };
+  return { webgpu: true, reason: `hardware WebGPU adapter (${name})` };
 }
 
 async function main() {
@@ -285,9 +339,9 @@ async function main() {
   }
   watchPanics();
   try {
-    const webgpu = await hasWebGpuAdapter();
+    const { webgpu, reason } = await chooseRenderer();
     if (!webgpu) prepareWebGl2(canvas);
-    await handle.start(canvas, webgpu);
+    await handle.start(canvas, webgpu, reason);
   } catch (e) {
     if (safe(() => handle.has_panicked(), false)) return; // the panic watcher reports it
     const gpu = 'gpu' in navigator ? 'WebGPU API present but no adapter' : 'no WebGPU';
@@ -311,7 +365,7 @@ async function main() {
   started = true;
   window.bipedStarted = true;
   fixEmulatedPixelRatio(canvas);
-  pool = new MapPool(handle);
+  pool = new JobPool(handle);
   watchReady();
 }
 

@@ -8,7 +8,7 @@
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
 //! `error` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
 //! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
-//! `sweep`, `timeline` → `analysis`.
+//! `sweep`, `timeline` → `analysis` → `jobs`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -19,6 +19,7 @@ pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod events;
+pub mod jobs;
 pub mod metrics;
 pub mod model;
 pub mod preset;

@@ -46,6 +46,24 @@ impl Timeline {
         self.keyframes.is_empty()
     }
 
+    /// Keeps `run`'s state now as a keyframe whatever the stride: a change outside the schedule
+    /// (the tuner's live edit) happened at this sample, and a seek past it must start from a
+    /// state that has it.
+    pub fn keep(&mut self, run: &Run) {
+        let k = run.samples();
+        let last = self.keyframes.last().map_or(0, |s| s.samples());
+        if k > last {
+            self.keyframes.push(run.snapshot());
+            if self.keyframes.len() > MAX_KEYFRAMES {
+                self.thin();
+            }
+        } else if k == last {
+            if let Some(s) = self.keyframes.last_mut() {
+                *s = run.snapshot();
+            }
+        }
+    }
+
     /// Call after every sample `run` takes: keeps a keyframe on every `stride`-th sample.
     pub fn observe(&mut self, run: &Run) {
         let k = run.samples();

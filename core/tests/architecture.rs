@@ -21,6 +21,7 @@ const LAYERS: &[&[&str]] = &[
     &["run"],
     &["compare", "scenarios", "sweep", "timeline"],
     &["analysis"],
+    &["jobs"],
 ];
 
 fn layer(module: &str) -> Option<usize> {

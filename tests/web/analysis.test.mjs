@@ -13,7 +13,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { ARTIFACTS, BIPED_BIN, cliRun, colourStats, decodePng, launch, sleep, startServer } from './common.mjs';
+import { ARTIFACTS, BIPED_BIN, appUrl, cliRun, colourStats, decodePng, launch, sleep, startServer } from './common.mjs';
 
 const T_TEST = 400_000;
 const T_READY = 120_000;
@@ -44,7 +44,7 @@ async function openPage(browser, hash) {
     if (m.type() === 'error') errors.push(`console.error: ${m.text()}`);
   });
   page.on('pageerror', (e) => errors.push(`uncaught: ${e.message}`));
-  await page.goto(`${server.url}#${hash}`, { waitUntil: 'load' });
+  await page.goto(appUrl(browser, server.url, hash), { waitUntil: 'load' });
   return { page, context, errors };
 }
 

@@ -13,7 +13,7 @@
 // view's frame time without a map and while the map computes. Needs scripts/build-web.sh.
 
 import fs from 'node:fs';
-import { launch, sleep, startServer } from './common.mjs';
+import { appUrl, launch, sleep, startServer } from './common.mjs';
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -61,7 +61,7 @@ try {
     await context.addInitScript((n) => Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: () => n }), Number(workers));
   }
   const page = await context.newPage();
-  await page.goto(`${server.url}#v=1&preset=rough-steps`, { waitUntil: 'load' });
+  await page.goto(appUrl(browser, server.url, 'v=1&preset=rough-steps'), { waitUntil: 'load' });
   await page.waitForFunction(() => window.biped.ready() || window.biped.failure(), null, { timeout: 120000 });
   out.cores = await page.evaluate(() => navigator.hardwareConcurrency);
   await sleep(2000);

@@ -22,7 +22,7 @@
 // Needs scripts/build-web.sh first (BIPED_DIST=DIR benchmarks another build of the site).
 
 import fs from 'node:fs';
-import { launch, sleep, startServer } from './common.mjs';
+import { appUrl, launch, sleep, startServer } from './common.mjs';
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -180,8 +180,8 @@ async function reference(context, url, backend) {
   const page = await context.newPage();
   try {
     await page.goto(`${url}${REFERENCE_PATH}?backend=${backend}`, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.ref && (window.ref.ready || window.ref.error), null, { timeout: 60000 });
-    const err = await page.evaluate(() => window.ref.error);
+    await page.waitForFunction(() => /** @type {any} */ (window).ref && (/** @type {any} */ (window).ref.ready || /** @type {any} */ (window).ref.error), null, { timeout: 60000 });
+    const err = await page.evaluate(() => /** @type {any} */ (window).ref.error);
     if (err) throw new Error(`reference page on ${backend}: ${err}`);
     await sleep(1500); // warm-up
     return await wallPerFrame(page, 'window.ref.frames', seconds);
@@ -192,7 +192,7 @@ async function reference(context, url, backend) {
 
 async function openApp(context, url, backend) {
   const page = await context.newPage();
-  await page.goto(`${url}#v=1&preset=paper`, { waitUntil: 'load' });
+  await page.goto(appUrl(context.browser(), url, 'v=1&preset=paper'), { waitUntil: 'load' });
   await page.waitForFunction(() => window.biped.ready() || window.biped.failure(), null, { timeout: 120000 });
   const failure = await page.evaluate(() => window.biped.failure());
   if (failure) throw new Error(`${backend}: ${JSON.stringify(failure)}`);

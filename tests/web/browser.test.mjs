@@ -46,7 +46,12 @@ before(async () => {
 after(() => server?.stop());
 
 /** A fresh context and page at the site (with HASH), recording every error it reports. */
-const openPage = (browser, hash = '', { route } = {}) => openApp(browser, server.url, hash, { viewport: VIEWPORT, route });
+/**
+ * @param {import('playwright-core').Browser} browser
+ * @param {string} [hash]
+ * @param {{route?: (c: import('playwright-core').BrowserContext) => Promise<unknown>}} [opts]
+ */
+const openPage = (browser, hash = '', opts = {}) => openApp(browser, server.url, hash, { viewport: VIEWPORT, route: opts.route });
 
 const state = async (page) => JSON.parse(await page.evaluate(() => window.biped.state()));
 
@@ -230,7 +235,9 @@ for (const backend of BACKENDS) {
         assert.equal(back.scrubbed, true);
         assert.ok(Math.abs(back.view_time_s - tBack) < 1e-6, `viewing ${back.view_time_s}, asked ${tBack}`);
         assert.equal(back.view_trace_hash, cliRun(`v=1&preset=paper&until=${tBack}`).trace_hash, 'the scrubbed state is the run at that time');
-        // Change K_v there: an event at that time, the poke after it dropped (a fork).
+        // Fork there and change K_v: an event at that time, the poke after it dropped.
+        await page.evaluate(() => window.biped.fork(true));
+        assert.equal((await state(page)).fork_armed, true);
         assert.equal(await page.evaluate(() => window.biped.set('kv', '1.2')), '');
         const forked = await state(page);
         assert.equal(forked.scrubbed, false);
@@ -244,6 +251,8 @@ for (const backend of BACKENDS) {
         const table = JSON.parse(await page.evaluate(() => window.biped.compare()));
         assert.ok(table && table.rows.length >= 8, JSON.stringify(table));
         assert.deepEqual(b.compare, table);
+        assert.ok(Math.abs(table.window_s - 6) < 1e-9, `both runs over 0 … 6 s, not ${table.window_s}`);
+        const { window_s: _w, ...cliTable } = table;
         assert.equal(table.a_trace_hash, poked.trace_hash, 'A is the poked run');
         assert.equal(table.b_trace_hash, b.trace_hash);
         fs.writeFileSync(path.join(ARTIFACTS, `${backend}-compare.png`), await page.screenshot());
@@ -253,7 +262,7 @@ for (const backend of BACKENDS) {
         const cli = cliRun(link);
         assert.equal(cli.b.trace_hash, b.trace_hash);
         assert.equal(cli.a.trace_hash, poked.trace_hash);
-        assert.deepEqual(cli.compare, table);
+        assert.deepEqual(cli.compare, cliTable);
         assert.deepEqual(errors, []);
         await context.close();
         // ... and so does a fresh tab.

@@ -132,7 +132,7 @@ export const BACKEND_FLAGS = {
 export async function launch(backend, extraArgs = []) {
   const { chromium } = await import('playwright-core');
   need(CHROMIUM, 'install Chromium (scripts/setup.sh)');
-  return chromium.launch({
+  const browser = await chromium.launch({
     executablePath: CHROMIUM,
     headless: true,
     args: [...BASE_FLAGS, ...BACKEND_FLAGS[backend], ...extraArgs],
@@ -140,6 +140,22 @@ export async function launch(backend, extraArgs = []) {
     ignoreDefaultArgs: ['--use-angle=swiftshader-webgl'],
     timeout: 60000,
   });
+  BACKENDS.set(browser, backend);
+  return browser;
+}
+
+/** The backend each browser was launched for. */
+const BACKENDS = new WeakMap();
+
+/**
+ * The app's address for BROWSER with fragment HASH: pages ask the app for the backend the
+ * browser was launched for (on SwiftShader's WebGPU adapter the app would pick WebGL2 by itself,
+ * software WebGPU drawing it slower).
+ */
+export function appUrl(browser, serverUrl, hash = '') {
+  const backend = BACKENDS.get(browser);
+  const query = backend === 'webgpu' || backend === 'webgl2' ? `?renderer=${backend}` : '';
+  return serverUrl + query + (hash ? `#${hash}` : '');
 }
 
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -280,8 +296,12 @@ export function changedPixels(a, b, rect) {
  * A fresh context and page at SERVER_URL (with HASH) of the given VIEWPORT and device scale,
  * recording every error it reports (console errors, uncaught exceptions, failed requests, HTTP
  * errors). ROUTE(context), if given, installs request routes before the page opens.
+ * @param {import('playwright-core').Browser} browser
+ * @param {string} serverUrl
+ * @param {string} [hash]
+ * @param {{viewport?: {width: number, height: number}, scale?: number, route?: (c: import('playwright-core').BrowserContext) => Promise<unknown>}} [options]
  */
-export async function openApp(browser, serverUrl, hash = '', { viewport = { width: 1280, height: 800 }, scale = 1, route } = {}) {
+export async function openApp(browser, serverUrl, hash = '', { viewport = { width: 1280, height: 800 }, scale = 1, route = undefined } = {}) {
   const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
   if (route) await route(context);
   const page = await context.newPage();
@@ -294,14 +314,31 @@ export async function openApp(browser, serverUrl, hash = '', { viewport = { widt
   page.on('response', (r) => {
     if (r.status() >= 400) errors.push(`HTTP ${r.status()}: ${r.url()}`);
   });
-  await page.goto(serverUrl + (hash ? `#${hash}` : ''), { waitUntil: 'load' });
+  await page.goto(appUrl(browser, serverUrl, hash), { waitUntil: 'load' });
   return { page, context, errors };
 }
 
-/** The app's state (window.biped.state(), parsed). */
+/**
+ * Asserts that the app draws with BACKEND (the page could otherwise fall back to WebGL2 without
+ * a WebGPU adapter, and a "webgpu" test would silently test WebGL2). Call once the app is ready.
+ */
+export async function assertBackend(page, backend) {
+  const s = await appState(page);
+  if (s.backend !== backend) {
+    throw new Error(`the app draws with '${s.backend}' (${s.backend_reason}), not '${backend}'`);
+  }
+}
+
+/**
+ * The app's state (window.biped.state(), parsed).
+ * @returns {Promise<import('../../web/biped').State>}
+ */
 export const appState = async (page) => JSON.parse(await page.evaluate(() => window.biped.state()));
 
-/** What the app's last frame drew (window.biped.layout()). */
+/**
+ * What the app's last frame drew (window.biped.layout()).
+ * @returns {Promise<import('../../web/biped').LayoutInfo>}
+ */
 export const appLayout = (page) => page.evaluate(() => window.biped.layout());
 
 /** Waits until FN (run in the page) is true; on timeout says what the app's state was. */

@@ -16,7 +16,7 @@
 // the load is over localhost at full speed. Needs scripts/build-web.sh first.
 
 import fs from 'node:fs';
-import { launch, startServer, WEB_BUILD_BIN } from './common.mjs';
+import { appUrl, launch, startServer, WEB_BUILD_BIN } from './common.mjs';
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -86,12 +86,12 @@ async function once(url) {
       });
     }
 
-    await page.goto(`${url}#v=1&preset=paper`, { waitUntil: 'commit' });
+    await page.goto(appUrl(browser, url, 'v=1&preset=paper'), { waitUntil: 'commit' });
     await page.waitForFunction(
       () => {
         const b = window.biped;
         if (b && (b.ready() || b.failure())) {
-          window.__firstFrameMs ??= performance.now();
+          /** @type {any} */ (window).__firstFrameMs ??= performance.now();
           return true;
         }
         return false;
@@ -102,10 +102,10 @@ async function once(url) {
     const failure = await page.evaluate(() => window.biped.failure());
     if (failure) throw new Error(`the page failed: ${JSON.stringify(failure)}`);
     const timing = await page.evaluate(() => {
-      const nav = performance.getEntriesByType('navigation')[0];
-      const wasm = performance.getEntriesByType('resource').find((r) => r.name.endsWith('.wasm'));
+      const nav = /** @type {PerformanceNavigationTiming} */ (performance.getEntriesByType('navigation')[0]);
+      const wasm = /** @type {PerformanceResourceTiming[]} */ (performance.getEntriesByType('resource')).find((r) => r.name.endsWith('.wasm'));
       return {
-        ready_ms: window.__firstFrameMs,
+        ready_ms: /** @type {any} */ (window).__firstFrameMs,
         dom_content_loaded_ms: nav ? nav.domContentLoadedEventEnd : null,
         wasm_response_end_ms: wasm ? wasm.responseEnd : null,
         wasm_transfer_size: wasm ? wasm.transferSize : null,

@@ -13,7 +13,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { ARTIFACTS, BIPED_BIN, cliRun, firstDifference, launch, sleep, startServer } from './common.mjs';
+import { ARTIFACTS, BIPED_BIN, appUrl, cliRun, firstDifference, launch, sleep, startServer } from './common.mjs';
 
 const T_TEST = 300_000;
 const T_READY = 120_000;
@@ -41,7 +41,12 @@ before(async () => {
 });
 after(() => server?.stop());
 
-async function openPage(browser, hash = '', { route, init } = {}) {
+/**
+ * @param {import('playwright-core').Browser} browser
+ * @param {string} [hash]
+ * @param {{route?: (c: import('playwright-core').BrowserContext) => Promise<unknown>, init?: any}} [opts]
+ */
+async function openPage(browser, hash = '', { route = undefined, init = undefined } = {}) {
   const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
   if (route) await route(context);
   if (init) await context.addInitScript(init);
@@ -51,7 +56,7 @@ async function openPage(browser, hash = '', { route, init } = {}) {
     if (m.type() === 'error') errors.push(`console.error: ${m.text()}`);
   });
   page.on('pageerror', (e) => errors.push(`uncaught: ${e.message}`));
-  await page.goto(server.url + (hash ? `#${hash}` : ''), { waitUntil: 'load' });
+  await page.goto(appUrl(browser, server.url, hash), { waitUntil: 'load' });
   return { page, context, errors };
 }
 

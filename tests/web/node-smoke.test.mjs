@@ -1,10 +1,12 @@
-// Node.js smoke test of the WASM core: the module the site ships runs the same walks as the
-// native build, to the bit (same trace hash, same trace.csv bytes).
+// Node.js smoke test of the WASM core: the core-only module the site's Web Workers load runs the
+// same walks as the native build, to the bit (same trace hash, same trace.csv bytes).
 //
 // Two loadings of the same cargo output are checked:
 //   - the `--target nodejs` glue (<target dir>/wasm/web-node, written by scripts/build-web.sh),
-//   - the site's own `--target web` glue and wasm-opt'ed module (dist/pkg), through initSync,
-//     so a wasm-opt that breaks the module fails here, before any browser starts.
+//   - the site's own `--target web` glue and wasm-opt'ed module (dist/pkg/biped_worker*),
+//     through initSync, so a wasm-opt that breaks the module fails here, before any browser
+//     starts.
+// The app's own module (dist/pkg/biped*) is instantiated too: the browser tests run its walks.
 // Run: node --test tests/web/node-smoke.test.mjs (after scripts/build-web.sh and
 // `cargo build --release --bin biped`).
 
@@ -41,14 +43,22 @@ const COMPARE_LINK = 'v=1&preset=flat&until=2&e=1:push=20,0,0.1&a=v%3D1%26preset
 const modules = {};
 
 before(async () => {
-  const nodeGlue = need(path.join(NODE_PKG, 'biped.js'), 'run scripts/build-web.sh');
+  const nodeGlue = need(path.join(NODE_PKG, 'biped_worker.js'), 'run scripts/build-web.sh');
   modules.nodejs = createRequire(import.meta.url)(nodeGlue);
 
-  const webGlue = need(path.join(DIST, 'pkg', 'biped.js'), 'run scripts/build-web.sh');
-  const wasm = need(path.join(DIST, 'pkg', 'biped_bg.wasm'), 'run scripts/build-web.sh');
+  const webGlue = need(path.join(DIST, 'pkg', 'biped_worker.js'), 'run scripts/build-web.sh');
+  const wasm = need(path.join(DIST, 'pkg', 'biped_worker_bg.wasm'), 'run scripts/build-web.sh');
   const web = await import(pathToFileURL(webGlue).href);
   web.initSync({ module: fs.readFileSync(wasm) });
   modules.site = web;
+});
+
+test("the app's module instantiates (wasm-opt kept it valid) and exports the page's handle", async () => {
+  const glue = need(path.join(DIST, 'pkg', 'biped.js'), 'run scripts/build-web.sh');
+  const wasm = need(path.join(DIST, 'pkg', 'biped_bg.wasm'), 'run scripts/build-web.sh');
+  const app = await import(pathToFileURL(glue).href);
+  app.initSync({ module: fs.readFileSync(wasm) });
+  assert.equal(typeof app.WebHandle, 'function');
 });
 
 const native = new Map();

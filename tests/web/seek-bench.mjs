@@ -7,7 +7,7 @@
 // Run: node tests/web/seek-bench.mjs [SEEKS] (after scripts/build-web.sh). BIPED_BACKENDS limits
 // the backends. Prints one JSON line per backend.
 
-import { launch, sleep, startServer } from './common.mjs';
+import { appUrl, launch, sleep, startServer } from './common.mjs';
 
 const SEEKS = Number(process.argv[2] || 300);
 const LINK = 'v=1&preset=paper&until=120&e=30:push=15,0,0.1&e=60:kv=0.9';
@@ -20,7 +20,7 @@ try {
     try {
       const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
       const page = await context.newPage();
-      await page.goto(`${server.url}#${LINK}`, { waitUntil: 'load' });
+      await page.goto(appUrl(browser, server.url, LINK), { waitUntil: 'load' });
       await page.waitForFunction(() => window.biped.ready(), null, { timeout: 120_000, polling: 250 });
       await page.evaluate(() => window.biped.speed(10));
       const t0 = Date.now();

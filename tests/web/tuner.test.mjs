@@ -129,8 +129,9 @@ for (const backend of BACKENDS) {
         await walkFor(page, 1.5);
         await sleep(SETTLE_MS);
         const f1 = (await appState(page)).preset;
-        // A live edit during the run is an event of the run at the time it was made.
-        assert.match(f1, /(^|&)e=[0-9.]+:kv=1\.5(&|$)/);
+        // A live edit during the run is the run's own value (from t = 0), not a timed event.
+        assert.match(f1, /(^|&)kv=1\.5(&|$)/);
+        assert.doesNotMatch(f1, /(^|&)e=/);
         lay = await appLayout(page);
         checkPlots(lay, size, 'after an edit');
         fs.writeFileSync(path.join(ARTIFACTS, `tuner-${tag}.png`), await page.screenshot());
@@ -157,7 +158,7 @@ for (const backend of BACKENDS) {
         const editing = geometry(await appLayout(page));
         sameGeometry(editing, before, 'the layout moved while a value was typed');
         await page.keyboard.press('Enter');
-        await waitFor(page, () => /(^|&)e=[0-9.]+:kv=10(&|$)/.test(JSON.parse(window.biped.state()).preset), null, 'K_v clamped to 10');
+        await waitFor(page, () => /(^|&)kv=10(&|$)/.test(JSON.parse(window.biped.state()).preset), null, 'K_v clamped to 10');
         const s = await appState(page);
         const notice = s.messages.find((m) => m.level === 'warn' && /K_v/.test(m.text) && /50/.test(m.text));
         assert.ok(notice, `no notice of the clamped value: ${JSON.stringify(s.messages)}`);

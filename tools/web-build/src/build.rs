@@ -8,8 +8,26 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-/// The library's file stem: `biped.wasm` from cargo, `biped.js` + `biped_bg.wasm` from bindgen.
-const STEM: &str = "biped";
+/// A WebAssembly module of the site: its package and its file stem (`STEM.wasm` from cargo,
+/// `STEM.js` + `STEM_bg.wasm` from bindgen).
+#[derive(Clone, Copy)]
+struct Module {
+    package: &'static str,
+    stem: &'static str,
+}
+
+/// The tuner: the app with egui and wgpu, started by the page.
+const APP: Module = Module {
+    package: "biped",
+    stem: "biped",
+};
+/// The core alone, for the Web Workers and the Node.js check (no egui, wgpu or plotters).
+const WORKER: Module = Module {
+    package: "biped-worker",
+    stem: "biped_worker",
+};
+/// Both, in build order.
+const MODULES: [Module; 2] = [APP, WORKER];
 
 /// Options of `web-build build`.
 pub struct Options {
@@ -189,8 +207,8 @@ impl Ctx<'_> {
         }
     }
 
-    fn site_wasm(&self, site: &Path) -> PathBuf {
-        site.join("pkg").join(format!("{STEM}_bg.wasm"))
+    fn site_wasm(&self, site: &Path, m: Module) -> PathBuf {
+        site.join("pkg").join(format!("{}_bg.wasm", m.stem))
     }
 }
 
@@ -234,11 +252,20 @@ pub fn build(root: &Path, o: &Options) -> Result<()> {
     };
     let mut t = Timings::default();
 
-    let raw = t.time("cargo", || Ok((stage_cargo(&cx, tc)?, false)))?;
+    let raw = t.time("cargo", || {
+        let r: Result<Vec<PathBuf>> = MODULES.iter().map(|m| stage_cargo(&cx, tc, *m)).collect();
+        Ok((r?, false))
+    })?;
     let (bindgen_size, node_out) =
         t.time("wasm-bindgen", || Ok((stage_bindgen(&cx, &raw)?, false)))?;
     if let Some(cmd) = &wasm_opt {
-        t.time("wasm-opt", || Ok(((), stage_wasm_opt(&cx, cmd)?)))?;
+        t.time("wasm-opt", || {
+            let mut all_cached = true;
+            for m in MODULES {
+                all_cached &= stage_wasm_opt(&cx, cmd, m)?;
+            }
+            Ok(((), all_cached))
+        })?;
     }
     let shell_files = stage_shell(&cx)?;
     let compressed = t.time("compress", || {
@@ -274,16 +301,24 @@ pub fn build(root: &Path, o: &Options) -> Result<()> {
     Ok(())
 }
 
-/// 1. cargo: the library as a cdylib, for wasm32 only (native builds keep an rlib). Returns the
-///    module.
-fn stage_cargo(cx: &Ctx, tc: Toolchain) -> Result<PathBuf> {
+/// 1. cargo: a module's library as a cdylib, for wasm32 only (native builds keep an rlib).
+///    Returns the module.
+fn stage_cargo(cx: &Ctx, tc: Toolchain, m: Module) -> Result<PathBuf> {
     let mut cargo = toolchain::cargo(tc, cx.root, "rustc", &cx.wasm_target_dir);
-    cargo.args(["-p", "biped", "--lib", "--crate-type", "cdylib", "--locked"]);
+    cargo.args([
+        "-p",
+        m.package,
+        "--lib",
+        "--crate-type",
+        "cdylib",
+        "--locked",
+    ]);
     if cx.o.release {
         cargo.arg("--release");
     }
     println!(
-        "web-build: cargo ({tc:?} toolchain, {}) -> {}",
+        "web-build: cargo {} ({tc:?} toolchain, {}) -> {}",
+        m.package,
         cx.profile(),
         cx.wasm_target_dir.display()
     );
@@ -292,40 +327,43 @@ fn stage_cargo(cx: &Ctx, tc: Toolchain) -> Result<PathBuf> {
         .wasm_target_dir
         .join(WASM_TARGET)
         .join(cx.profile())
-        .join(format!("{STEM}.wasm"));
+        .join(format!("{}.wasm", m.stem));
     if !raw.is_file() {
         bail!("cargo finished but {} is missing", raw.display());
     }
     Ok(raw)
 }
 
-/// 2. wasm-bindgen, twice on the same module: the site's glue (into the staging folder) and
-///    Node's. Returns the size of the site's module and Node's folder.
-fn stage_bindgen(cx: &Ctx, raw: &Path) -> Result<(u64, PathBuf)> {
+/// 2. wasm-bindgen: the site's glue of both modules (into the staging folder) and Node's glue of
+///    the worker module. Returns the size of the app's module and Node's folder.
+fn stage_bindgen(cx: &Ctx, raw: &[PathBuf]) -> Result<(u64, PathBuf)> {
     let o = cx.o;
     fresh_dir(&cx.staging, "index.html")?;
     // Mark the staging folder as ours straight away, so a failed build can be cleaned next time.
     std::fs::write(cx.staging.join("index.html"), "")?;
     let pkg = cx.staging.join("pkg");
-    wasm_bindgen_cli_support::Bindgen::new()
-        .input_path(raw)
-        .out_name(STEM)
-        .web(true)?
-        .omit_default_module_path(false)
-        .typescript(false)
-        .debug(!o.release)
-        .keep_debug(!o.release)
-        .remove_producers_section(true)
-        .generate(&pkg)
-        .context("wasm-bindgen --target web")?;
+    for (m, raw) in MODULES.iter().zip(raw) {
+        wasm_bindgen_cli_support::Bindgen::new()
+            .input_path(raw)
+            .out_name(m.stem)
+            .web(true)?
+            .omit_default_module_path(false)
+            .typescript(false)
+            .debug(!o.release)
+            .keep_debug(!o.release)
+            .remove_producers_section(true)
+            .generate(&pkg)
+            .with_context(|| format!("wasm-bindgen --target web ({})", m.package))?;
+    }
+    let worker_raw = &raw[1];
     let node_out = o
         .node_out
         .clone()
         .unwrap_or_else(|| cx.wasm_target_dir.join("web-node"));
     fresh_dir(&node_out, "package.json")?;
     wasm_bindgen_cli_support::Bindgen::new()
-        .input_path(raw)
-        .out_name(STEM)
+        .input_path(worker_raw)
+        .out_name(WORKER.stem)
         .nodejs(true)?
         .typescript(false)
         .debug(!o.release)
@@ -335,16 +373,16 @@ fn stage_bindgen(cx: &Ctx, raw: &Path) -> Result<(u64, PathBuf)> {
     // CommonJS, whatever a package.json further up says.
     std::fs::write(
         node_out.join("package.json"),
-        "{ \"name\": \"biped-node\", \"private\": true, \"type\": \"commonjs\", \"main\": \"biped.js\" }\n",
+        "{ \"name\": \"biped-node\", \"private\": true, \"type\": \"commonjs\", \"main\": \"biped_worker.js\" }\n",
     )?;
-    Ok((size(&cx.site_wasm(&cx.staging)), node_out))
+    Ok((size(&cx.site_wasm(&cx.staging, APP)), node_out))
 }
 
-/// 3. wasm-opt on the site's module. The result is cached by input and flags: an unchanged module,
-///    e.g. a rebuild after editing only the page shell, skips the slow step. Returns whether the
-///    cache was used.
-fn stage_wasm_opt(cx: &Ctx, cmd: &[String]) -> Result<bool> {
-    let bg = cx.site_wasm(&cx.staging);
+/// 3. wasm-opt on a module of the site. The result is cached by input and flags: an unchanged
+///    module, e.g. a rebuild after editing only the page shell, skips the slow step. Returns
+///    whether the cache was used.
+fn stage_wasm_opt(cx: &Ctx, cmd: &[String], m: Module) -> Result<bool> {
+    let bg = cx.site_wasm(&cx.staging, m);
     let mut flags: Vec<String> = vec!["-O2".into()];
     flags.extend(WASM_FEATURES.iter().map(|s| s.to_string()));
     if cx.o.keep_names {
@@ -358,14 +396,17 @@ fn stage_wasm_opt(cx: &Ctx, cmd: &[String]) -> Result<bool> {
         flags.hash(&mut h);
         format!("{:016x}", h.finish())
     };
-    let cache_dir = cx.wasm_target_dir.join("web-opt-cache");
+    let cache_dir = cx.wasm_target_dir.join("web-opt-cache").join(m.stem);
     let cached = cache_dir.join(format!("{key}.wasm"));
     if cached.is_file() {
         std::fs::copy(&cached, &bg)?;
-        println!("web-build: wasm-opt skipped (module unchanged since the last build)");
+        println!(
+            "web-build: wasm-opt skipped for {} (module unchanged since the last build)",
+            m.package
+        );
         return Ok(true);
     }
-    let tmp = bg.with_file_name(format!("{STEM}_bg.opt.wasm"));
+    let tmp = bg.with_file_name(format!("{}_bg.opt.wasm", m.stem));
     let mut c = Command::new(&cmd[0]);
     c.args(&cmd[1..]).arg(&bg).args(&flags).arg("-o").arg(&tmp);
     println!("web-build: {} {}", cmd.join(" "), flags.join(" "));
@@ -408,7 +449,7 @@ fn swap_in(cx: &Ctx) -> Result<()> {
 /// 7. Sizes: the module through the stages, and what a browser downloads.
 fn report(
     cx: &Ctx,
-    raw: &Path,
+    raw: &[PathBuf],
     bindgen_size: u64,
     opt: bool,
     compressed: &[Compressed],
@@ -420,7 +461,7 @@ fn report(
         "web-build: sizes{:>24}{:>12}{:>12}",
         "file", "gzip -9", "brotli 11"
     );
-    let raw_gz = std::fs::read(raw)
+    let raw_gz = std::fs::read(&raw[0])
         .ok()
         .and_then(|d| compress::Encoding::Gzip.compress(&d).ok())
         .map(|g| human(g.len() as u64))
@@ -428,7 +469,7 @@ fn report(
     println!(
         "  {:<26}{:>12}{:>12}",
         "wasm from cargo",
-        human(size(raw)),
+        human(size(&raw[0])),
         raw_gz
     );
     println!("  {:<26}{:>12}", "after wasm-bindgen", human(bindgen_size));
@@ -437,8 +478,8 @@ fn report(
     } else {
         "site .wasm (not optimised)"
     };
-    let wasm_rel = format!("pkg/{STEM}_bg.wasm");
-    let glue_rel = format!("pkg/{STEM}.js");
+    let wasm_rel = format!("pkg/{}_bg.wasm", APP.stem);
+    let glue_rel = format!("pkg/{}.js", APP.stem);
     let opt_or = |b: Option<u64>| b.map(human).unwrap_or_else(|| "-".into());
     for c in compressed {
         let name = if c.path == wasm_rel {
@@ -466,7 +507,10 @@ fn report(
         human(total(|c| c.br))
     );
     if !compressed.iter().any(|c| c.path == wasm_rel) {
-        println!("  {opt_name:<26}{:>12}", human(size(&cx.site_wasm(site))));
+        println!(
+            "  {opt_name:<26}{:>12}",
+            human(size(&cx.site_wasm(site, APP)))
+        );
     }
     println!(
         "web-build: site in {} ({shell_files} shell files, .br/.gz beside each compressible file), Node.js glue in {}",

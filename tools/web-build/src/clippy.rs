@@ -36,10 +36,18 @@ pub fn clippy(root: &Path, extra: &[String]) -> Result<()> {
     let mut c = toolchain::cargo(tc, root, "clippy", &target);
     // --release: the code as shipped, and the host half (build scripts, proc macros) is what
     // `web-build build --release` already compiled into the same target folder.
-    c.args(["-p", "biped", "--lib", "--locked", "--release"])
-        .env("CLIPPY_CONF_DIR", &conf)
-        .args(["--", "-D", "warnings"])
-        .args(extra);
+    c.args([
+        "-p",
+        "biped",
+        "-p",
+        "biped-worker",
+        "--lib",
+        "--locked",
+        "--release",
+    ])
+    .env("CLIPPY_CONF_DIR", &conf)
+    .args(["--", "-D", "warnings"])
+    .args(extra);
     println!(
         "web-build: clippy for {} ({tc:?} toolchain, CLIPPY_CONF_DIR={CONF_DIR})",
         toolchain::WASM_TARGET

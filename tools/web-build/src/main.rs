@@ -40,7 +40,7 @@ usage:
       Fails (exit 1, one line naming file, size and limit) when a file of DIR (default dist/) is
       bigger than its limit in FILE (default tools/web-build/budget.toml).
   web-build clippy [-- ARGS]
-      cargo clippy -p biped --lib for wasm32 with the build's toolchain, -D warnings, and the
+      cargo clippy -p biped -p biped-worker --lib for wasm32 with the build's toolchain, -D warnings, and the
       wasm-only lints of scripts/clippy_wasm/clippy.toml; ARGS go to clippy as well.
   web-build serve [--dir DIR] [--port N] [--host ADDR]
       Serves DIR (default dist/) on http://ADDR:N/ (default 127.0.0.1:8080, or $PORT;
