@@ -16,7 +16,10 @@ step "clippy"
 cargo clippy --workspace --all-targets --release -- -D warnings
 
 step "native tests"
-cargo test --workspace --release
+cargo test --workspace --release -- --skip fault_
+
+step "faults: full disk, closed pipes, SIGKILL + --resume, tampered shards, slow clients (docs/reliability.md)"
+cargo test --workspace --release -- fault_
 
 step "engine: biped sweep shards as Ray tasks on a local cluster, merged = single process"
 scripts/test-engine.sh

@@ -2,7 +2,7 @@
 //! the return map at the MSM with its fixed point, the Floquet multipliers in the unit circle,
 //! and the ground study's maps over K_n × D_n.
 
-use crate::figures::{register_font, FONT};
+use crate::figures::{register_font, FigureError, FONT};
 use biped_core::analysis::ground::{GroundCell, GroundSummary, SENSIBLE_PENETRATION_M};
 use biped_core::analysis::push::PushReport;
 use biped_core::analysis::stability::StabilityReport;
@@ -16,12 +16,12 @@ const FORWARD: RGBColor = RGBColor(31, 119, 180);
 const BACKWARD: RGBColor = RGBColor(230, 120, 20);
 const GREY: RGBColor = RGBColor(150, 150, 150);
 
-fn finish(path: &Path, r: DrawResult) -> Result<(), String> {
-    r.map_err(|e| format!("{}: {e}", path.display()))
+fn finish(path: &Path, r: DrawResult) -> Result<(), FigureError> {
+    r.map_err(|e| FigureError::draw(path, e))
 }
 
 /// Bars of the largest forward (up) and backward (down) push survived at each phase.
-pub fn push(path: &Path, r: &PushReport) -> Result<(), String> {
+pub fn push(path: &Path, r: &PushReport) -> Result<(), FigureError> {
     register_font();
     finish(path, draw_push(path, r))
 }
@@ -118,7 +118,7 @@ fn short(s: &str) -> String {
 
 /// The return map of the MSM speed, v_n → v_{n+1}: the walk's own steps, the map along the
 /// MSM speed from the fixed point, the identity, the fixed point and the basin.
-pub fn return_map(path: &Path, r: &StabilityReport) -> Result<(), String> {
+pub fn return_map(path: &Path, r: &StabilityReport) -> Result<(), FigureError> {
     register_font();
     finish(path, draw_return_map(path, r))
 }
@@ -232,7 +232,7 @@ fn draw_return_map(path: &Path, r: &StabilityReport) -> DrawResult {
 }
 
 /// The Floquet multipliers in the complex plane with the unit circle.
-pub fn floquet(path: &Path, r: &StabilityReport) -> Result<(), String> {
+pub fn floquet(path: &Path, r: &StabilityReport) -> Result<(), FigureError> {
     register_font();
     finish(path, draw_floquet(path, r))
 }
@@ -307,7 +307,7 @@ fn draw_floquet(path: &Path, r: &StabilityReport) -> DrawResult {
 /// Two maps over K_n × D_n: the peak vertical force of each walk (outlined where the whole
 /// table is met) and the landing restitution (outlined where the ground is sensible), with the
 /// static penetration under the K_n axis.
-pub fn ground(path: &Path, s: &GroundSummary, cells: &[GroundCell]) -> Result<(), String> {
+pub fn ground(path: &Path, s: &GroundSummary, cells: &[GroundCell]) -> Result<(), FigureError> {
     register_font();
     finish(path, draw_ground(path, s, cells))
 }

@@ -5,7 +5,7 @@
 use biped_core::metrics::{Summary, FY_BOUND};
 use biped_core::sample::Sample;
 use plotters::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 pub(crate) const FONT: &str = "sans-serif";
@@ -22,6 +22,34 @@ pub(crate) fn register_font() {
 }
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Why a figure (of a run, an analysis or a sweep's map) was not written.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// A walk too short to plot.
+    #[error("too few samples to draw figures")]
+    TooFewSamples,
+    /// Drawing or encoding the PNG failed (plotters' message: a full disk, a missing folder).
+    #[error("{}: {message}", path.display())]
+    Draw {
+        /// The figure's file.
+        path: PathBuf,
+        /// What plotters said.
+        message: String,
+    },
+}
+
+impl FigureError {
+    /// The failure of drawing into `path`. Plotters' error is boxed and not `Send`, so its
+    /// message is what is kept.
+    pub(crate) fn draw(path: &Path, e: Box<dyn std::error::Error>) -> Self {
+        FigureError::Draw {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
+    }
+}
+
 /// A figure-drawing function.
 type Figure = fn(&Path, &FigureInput) -> DrawResult;
 /// A polyline of plot coordinates.
@@ -105,10 +133,10 @@ pub const FILES: &[&str] = &[
 ];
 
 /// Writes every figure into `dir`; returns the paths written.
-pub fn write_all(dir: &Path, input: &FigureInput) -> Result<Vec<String>, String> {
+pub fn write_all(dir: &Path, input: &FigureInput) -> Result<Vec<String>, FigureError> {
     register_font();
     if input.samples.len() < 2 {
-        return Err("too few samples to draw figures".into());
+        return Err(FigureError::TooFewSamples);
     }
     let jobs: [(&str, Figure); 7] = [
         (FILES[0], fig5),
@@ -122,7 +150,7 @@ pub fn write_all(dir: &Path, input: &FigureInput) -> Result<Vec<String>, String>
     let mut out = Vec::new();
     for (name, f) in jobs {
         let path = dir.join(name);
-        f(&path, input).map_err(|e| format!("{}: {e}", path.display()))?;
+        f(&path, input).map_err(|e| FigureError::draw(&path, e))?;
         out.push(path.display().to_string());
     }
     Ok(out)

@@ -3,27 +3,55 @@
 //! third, for one axis a line plot. Cells are drawn by position on their axes (a log axis is
 //! evenly spaced in the logarithm), labelled with the values.
 
-use crate::figures::{register_font, FONT};
-use biped_core::sweep::{ramp, CellStats, Cells, Metric, Sweep};
+use crate::figures::{register_font, FigureError, FONT};
+use biped_core::sweep::{
+    boundary_edges, inside_boundary, ramp, CellStats, Metric, Sweep, BOUNDARY_RATE,
+};
 use plotters::prelude::*;
 use std::path::Path;
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
+/// What the map shows of one complete cell: the metric's value and the success rate (for the
+/// boundary). A sweep of a million cells keeps only these, not the cells' aggregates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapCell {
+    /// The metric's value (None: no value, e.g. no valid run).
+    pub value: Option<f64>,
+    /// The cell's success rate (None: no valid run).
+    pub success_rate: Option<f64>,
+}
+
+impl MapCell {
+    /// The map's view of a cell's aggregate.
+    pub fn of(stats: &CellStats, metric: &Metric) -> Self {
+        Self {
+            value: metric.value(stats),
+            success_rate: stats.success_rate,
+        }
+    }
+}
+
+/// The cells of a map, by cell index (None: runs missing).
+pub type MapCells = [Option<MapCell>];
+
 /// Width and height of the image, px.
 const W: u32 = 1100;
 const H: u32 = 820;
-/// Success rate at and above which a cell lies inside the boundary.
-pub const BOUNDARY_RATE: f64 = 0.5;
 /// Colour of cells without a value (no valid run; no settled MSM before a fall).
 const INVALID: RGBColor = RGBColor(190, 190, 190);
 /// Colour of cells whose runs are not all in.
 const MISSING: RGBColor = RGBColor(245, 245, 245);
 
 /// Draws the map of `cells` into `path`.
-pub fn write(path: &Path, sweep: &Sweep, cells: &Cells, metric: &Metric) -> Result<(), String> {
+pub fn write(
+    path: &Path,
+    sweep: &Sweep,
+    cells: &MapCells,
+    metric: &Metric,
+) -> Result<(), FigureError> {
     register_font();
-    draw(path, sweep, cells, metric).map_err(|e| format!("{}: {e}", path.display()))
+    draw(path, sweep, cells, metric).map_err(|e| FigureError::draw(path, e))
 }
 
 fn rgb(c: [u8; 3]) -> RGBColor {
@@ -58,13 +86,13 @@ fn num(v: f64) -> String {
     }
 }
 
-fn draw(path: &Path, sweep: &Sweep, cells: &Cells, metric: &Metric) -> DrawResult {
+fn draw(path: &Path, sweep: &Sweep, cells: &MapCells, metric: &Metric) -> DrawResult {
     let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
     root.fill(&WHITE)?;
-    let complete: Vec<&CellStats> = cells.all().iter().flatten().collect();
-    let (lo, hi) = metric.extent(complete.iter().copied());
-    let ok = complete
+    let (lo, hi) = metric.extent_of(cells.iter().flatten().filter_map(|c| c.value));
+    let ok = cells
         .iter()
+        .flatten()
         .filter(|c| c.success_rate.is_some_and(|r| r >= 1.0))
         .count();
     let title = format!(
@@ -168,119 +196,147 @@ where
     Ok(())
 }
 
-/// Cell rectangles of a heatmap: axis 0 across, axis 1 up; with `slice`, the cells whose third
-/// axis is at that position.
+/// Where a heatmap's cells go: axis 0 across, axis 1 up, in the pixel rectangle given; with
+/// `slice`, the cells whose third axis is at that position.
+struct Grid<'a> {
+    sweep: &'a Sweep,
+    nx: usize,
+    ny: usize,
+    rect: (i32, i32, i32, i32),
+    slice: Option<usize>,
+}
+
+impl Grid<'_> {
+    fn cell_size(&self) -> (f64, f64) {
+        let (x0, y0, x1, y1) = self.rect;
+        (
+            (x1 - x0) as f64 / self.nx as f64,
+            (y1 - y0) as f64 / self.ny as f64,
+        )
+    }
+
+    /// Pixel x of grid corner column `i` (0..=nx).
+    fn px(&self, i: usize) -> i32 {
+        self.rect.0 + (i as f64 * self.cell_size().0).round() as i32
+    }
+
+    /// Pixel y of grid corner row `j` (0..=ny), upwards.
+    fn py(&self, j: usize) -> i32 {
+        self.rect.3 - (j as f64 * self.cell_size().1).round() as i32
+    }
+
+    fn cell(&self, i: usize, j: usize) -> usize {
+        let mut idx = vec![i, j];
+        if let Some(k) = self.slice {
+            idx.push(k);
+        }
+        self.sweep.cell_at(&idx)
+    }
+}
+
+/// A heatmap of two axes (of a slice of three): the cells, the success boundary, the labels.
 fn heatmap<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     sweep: &Sweep,
-    cells: &Cells,
+    cells: &MapCells,
     metric: &Metric,
-    (lo, hi): (f64, f64),
-    (x0, y0, x1, y1): (i32, i32, i32, i32),
+    range: (f64, f64),
+    rect: (i32, i32, i32, i32),
     slice: Option<usize>,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
-    let (nx, ny) = (sweep.axes()[0].values.len(), sweep.axes()[1].values.len());
-    let cw = (x1 - x0) as f64 / nx as f64;
-    let ch = (y1 - y0) as f64 / ny as f64;
-    let px = |i: usize| x0 + (i as f64 * cw).round() as i32;
-    let py = |j: usize| y1 - (j as f64 * ch).round() as i32;
-    let cell_at = |i: usize, j: usize| {
-        let mut idx = vec![i, j];
-        if let Some(k) = slice {
-            idx.push(k);
-        }
-        sweep.cell_at(&idx)
+    let g = Grid {
+        sweep,
+        nx: sweep.axes()[0].values.len(),
+        ny: sweep.axes()[1].values.len(),
+        rect,
+        slice,
     };
-    let inside = |i: usize, j: usize| {
-        cells
-            .stats(cell_at(i, j))
-            .and_then(|s| s.success_rate)
-            .is_some_and(|r| r >= BOUNDARY_RATE)
-    };
-    let value_font = (FONT, 13).into_font().color(&RGBColor(30, 30, 30));
-    for i in 0..nx {
-        for j in 0..ny {
-            let rect = [(px(i), py(j + 1)), (px(i + 1), py(j))];
-            match cells.stats(cell_at(i, j)) {
-                Some(s) => match metric.value(s) {
-                    Some(v) => {
-                        root.draw(&Rectangle::new(
-                            rect,
-                            rgb(ramp(metric.position(v, lo, hi))).filled(),
-                        ))?;
-                        let t = num(v);
-                        let tw = 7 * t.chars().count() as i32;
-                        if cw >= tw as f64 + 6.0 && ch >= 18.0 {
-                            let cx = (rect[0].0 + rect[1].0) / 2;
-                            let cy = (rect[0].1 + rect[1].1) / 2;
-                            root.draw_text(&t, &value_font, (cx - tw / 2, cy - 7))?;
-                        }
-                    }
-                    None => {
-                        root.draw(&Rectangle::new(rect, INVALID.filled()))?;
-                        root.draw(&PathElement::new(
-                            vec![rect[0], rect[1]],
-                            RGBColor(120, 120, 120),
-                        ))?;
-                    }
-                },
-                None => root.draw(&Rectangle::new(rect, MISSING.filled()))?,
-            }
-        }
-    }
+    fill_cells(root, &g, cells, metric, range)?;
+    let (x0, y0, x1, y1) = rect;
     root.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))?;
-    // The success boundary: edges between a cell inside and one outside (or the border).
+    let inside = |i, j| cells[g.cell(i, j)].is_some_and(|c| inside_boundary(c.success_rate));
     let thick = BLACK.stroke_width(3);
-    for i in 0..nx {
-        for j in 0..ny {
-            if !inside(i, j) {
+    for e in boundary_edges(g.nx, g.ny, inside) {
+        let [(xa, ya), (xb, yb)] = e.corners();
+        root.draw(&PathElement::new(
+            vec![(g.px(xa), g.py(ya)), (g.px(xb), g.py(yb))],
+            thick,
+        ))?;
+    }
+    grid_labels(root, &g)
+}
+
+/// The cells of a heatmap, coloured by the metric, with the value written where it fits.
+fn fill_cells<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    g: &Grid,
+    cells: &MapCells,
+    metric: &Metric,
+    (lo, hi): (f64, f64),
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let (cw, ch) = g.cell_size();
+    let value_font = (FONT, 13).into_font().color(&RGBColor(30, 30, 30));
+    for i in 0..g.nx {
+        for j in 0..g.ny {
+            let rect = [(g.px(i), g.py(j + 1)), (g.px(i + 1), g.py(j))];
+            let Some(c) = cells[g.cell(i, j)] else {
+                root.draw(&Rectangle::new(rect, MISSING.filled()))?;
                 continue;
-            }
-            if i + 1 == nx || !inside(i + 1, j) {
+            };
+            let Some(v) = c.value else {
+                root.draw(&Rectangle::new(rect, INVALID.filled()))?;
                 root.draw(&PathElement::new(
-                    vec![(px(i + 1), py(j)), (px(i + 1), py(j + 1))],
-                    thick,
+                    vec![rect[0], rect[1]],
+                    RGBColor(120, 120, 120),
                 ))?;
-            }
-            if i == 0 || !inside(i - 1, j) {
-                root.draw(&PathElement::new(
-                    vec![(px(i), py(j)), (px(i), py(j + 1))],
-                    thick,
-                ))?;
-            }
-            if j + 1 == ny || !inside(i, j + 1) {
-                root.draw(&PathElement::new(
-                    vec![(px(i), py(j + 1)), (px(i + 1), py(j + 1))],
-                    thick,
-                ))?;
-            }
-            if j == 0 || !inside(i, j - 1) {
-                root.draw(&PathElement::new(
-                    vec![(px(i), py(j)), (px(i + 1), py(j))],
-                    thick,
-                ))?;
+                continue;
+            };
+            root.draw(&Rectangle::new(
+                rect,
+                rgb(ramp(metric.position(v, lo, hi))).filled(),
+            ))?;
+            let t = num(v);
+            let tw = 7 * t.chars().count() as i32;
+            if cw >= tw as f64 + 6.0 && ch >= 18.0 {
+                let cx = (rect[0].0 + rect[1].0) / 2;
+                let cy = (rect[0].1 + rect[1].1) / 2;
+                root.draw_text(&t, &value_font, (cx - tw / 2, cy - 7))?;
             }
         }
     }
-    // Tick labels: at most about 12 per axis.
+    Ok(())
+}
+
+/// A heatmap's tick labels (at most about 12 per axis), axis titles and slice title.
+fn grid_labels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    g: &Grid,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, y0, x1, y1) = g.rect;
+    let sweep = g.sweep;
     let font = (FONT, 12).into_font().color(&BLACK);
-    let step_x = nx.div_ceil(12).max(1);
-    for i in (0..nx).step_by(step_x) {
-        let x = (px(i) + px(i + 1)) / 2;
-        let t = sweep.axes()[0].label(i);
-        let t = num_label(&t);
+    let step_x = g.nx.div_ceil(12).max(1);
+    for i in (0..g.nx).step_by(step_x) {
+        let x = (g.px(i) + g.px(i + 1)) / 2;
+        let t = num_label(&sweep.axes()[0].label(i));
         root.draw_text(
             &t,
             &font,
             (x - 4 * t.chars().count() as i32 / 2 - 4, y1 + 6),
         )?;
     }
-    let step_y = ny.div_ceil(12).max(1);
-    for j in (0..ny).step_by(step_y) {
-        let y = (py(j) + py(j + 1)) / 2;
+    let step_y = g.ny.div_ceil(12).max(1);
+    for j in (0..g.ny).step_by(step_y) {
+        let y = (g.py(j) + g.py(j + 1)) / 2;
         let t = num_label(&sweep.axes()[1].label(j));
         root.draw_text(&t, &font, (x0 - 8 - 7 * t.chars().count() as i32, y - 6))?;
     }
@@ -296,7 +352,7 @@ where
         &axis_font.transform(FontTransform::Rotate270),
         (x0 - 66, (y0 + y1) / 2 + 4 * ylabel.chars().count() as i32),
     )?;
-    if let Some(k) = slice {
+    if let Some(k) = g.slice {
         let a = &sweep.axes()[2];
         root.draw_text(
             &format!("{} = {}", a.param.key, num_label(&a.label(k))),
@@ -318,7 +374,7 @@ fn num_label(t: &str) -> String {
 fn line_plot<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     sweep: &Sweep,
-    cells: &Cells,
+    cells: &MapCells,
     metric: &Metric,
     (x0, y0, x1, y1): (i32, i32, i32, i32),
 ) -> DrawResult
@@ -329,12 +385,8 @@ where
     let n = axis.values.len();
     let pts: Vec<(usize, Option<f64>, Option<f64>)> = (0..n)
         .map(|i| {
-            let s = cells.stats(i);
-            (
-                i,
-                s.and_then(|s| metric.value(s)),
-                s.and_then(|s| s.success_rate),
-            )
+            let c = cells[i];
+            (i, c.and_then(|c| c.value), c.and_then(|c| c.success_rate))
         })
         .collect();
     let (mut lo, mut hi) = metric.range.unwrap_or_else(|| {
@@ -374,11 +426,11 @@ where
         line,
         RGBColor(40, 90, 200).stroke_width(2),
     ))?;
-    let (clo, chi) = metric.extent(cells.all().iter().flatten());
+    let (clo, chi) = metric.extent_of(cells.iter().flatten().filter_map(|c| c.value));
     for (i, v, rate) in &pts {
         let Some(v) = v else { continue };
         let c = rgb(ramp(metric.position(*v, clo, chi)));
-        let inside = rate.is_some_and(|r| r >= BOUNDARY_RATE);
+        let inside = inside_boundary(*rate);
         root.draw(&Circle::new((px(*i), py(*v)), 6, c.filled()))?;
         root.draw(&Circle::new(
             (px(*i), py(*v)),
@@ -398,7 +450,10 @@ where
         ((x0 + x1) / 2 - 80, y1 + 26),
     )?;
     root.draw_text(
-        "markers coloured by the metric; thick ring: success rate ≥ 0.5",
+        &format!(
+            "markers coloured by the metric; thick ring: success rate ≥ {}",
+            num(BOUNDARY_RATE)
+        ),
         &(FONT, 12).into_font().color(&RGBColor(80, 80, 80)),
         (x0, y0 - 18),
     )?;

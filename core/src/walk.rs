@@ -113,9 +113,171 @@ pub enum Status {
     Fallen {
         /// When, s.
         time: f64,
-        /// Why.
-        reason: String,
+        /// Why (serialised as its message, as when it was text).
+        reason: FallReason,
     },
+}
+
+/// A point of the body that must stay above the ground (the fall criteria's last test).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyPoint {
+    /// The support leg's knee.
+    SupportKnee,
+    /// The swing leg's knee.
+    SwingKnee,
+    /// The top of the torso.
+    Torso,
+}
+
+impl BodyPoint {
+    /// The point as the fall message names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            BodyPoint::SupportKnee => "support knee",
+            BodyPoint::SwingKnee => "swing knee",
+            BodyPoint::Torso => "torso",
+        }
+    }
+}
+
+/// Why a walk ended: one of [`Walker`]'s fall criteria (on the true state), or a numerical
+/// divergence of the physics. `Display` gives the message users read (and the summaries'
+/// `fall_reason`); [`FallReason::kind`] the class `cells.csv` counts, so rewording a message
+/// cannot move a fall to another column.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FallReason {
+    /// The hip came closer to the terrain under it than [`FallParams::min_hip_height`].
+    HipLow {
+        /// Hip height above the terrain, m.
+        clearance_m: f64,
+        /// The limit, m.
+        limit_m: f64,
+    },
+    /// The torso leaned beyond [`FallParams::max_torso`].
+    Torso {
+        /// The torso angle from the vertical, rad.
+        angle_rad: f64,
+        /// The limit, rad.
+        limit_rad: f64,
+    },
+    /// No touchdown for longer than [`FallParams::max_step_time`].
+    Stopped {
+        /// Time since the last touchdown, s.
+        since_s: f64,
+        /// The limit, s.
+        limit_s: f64,
+    },
+    /// A knee or the torso's top went below the ground.
+    GroundContact {
+        /// Which point.
+        point: BodyPoint,
+        /// Where, m.
+        x_m: f64,
+    },
+    /// The physics step refused a non-finite or runaway state.
+    Diverged {
+        /// What the step found (the quantity and its value).
+        what: String,
+    },
+}
+
+/// The classes of [`FallReason`] that `cells.csv` counts, in its column order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FallKind {
+    /// [`FallReason::HipLow`].
+    HipLow,
+    /// [`FallReason::Torso`].
+    Torso,
+    /// [`FallReason::Stopped`].
+    Stopped,
+    /// [`FallReason::GroundContact`].
+    GroundContact,
+    /// [`FallReason::Diverged`].
+    Diverged,
+    /// No reason of this version: kept so that `cells.csv` keeps its `falls_other` column (it
+    /// counted reasons whose text matched no class, which typed reasons rule out).
+    Other,
+}
+
+impl FallKind {
+    /// Every kind, in `cells.csv`'s column order.
+    pub const ALL: [FallKind; 6] = [
+        FallKind::HipLow,
+        FallKind::Torso,
+        FallKind::Stopped,
+        FallKind::GroundContact,
+        FallKind::Diverged,
+        FallKind::Other,
+    ];
+
+    /// The name rows (`fall_kind`) and `cells.csv` (`falls_NAME`) write.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FallKind::HipLow => "hip_low",
+            FallKind::Torso => "torso",
+            FallKind::Stopped => "stopped",
+            FallKind::GroundContact => "ground_contact",
+            FallKind::Diverged => "diverged",
+            FallKind::Other => "other",
+        }
+    }
+
+    /// Position in [`FallKind::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl FallReason {
+    /// The class of this fall.
+    pub fn kind(&self) -> FallKind {
+        match self {
+            FallReason::HipLow { .. } => FallKind::HipLow,
+            FallReason::Torso { .. } => FallKind::Torso,
+            FallReason::Stopped { .. } => FallKind::Stopped,
+            FallReason::GroundContact { .. } => FallKind::GroundContact,
+            FallReason::Diverged { .. } => FallKind::Diverged,
+        }
+    }
+}
+
+impl std::fmt::Display for FallReason {
+    // The texts are those of the string reasons before the enum: summaries and trace hashes
+    // of every preset stay the same.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FallReason::HipLow {
+                clearance_m,
+                limit_m,
+            } => write!(
+                f,
+                "hip too low: {clearance_m:.3} m above the ground (limit {limit_m} m)"
+            ),
+            FallReason::Torso {
+                angle_rad,
+                limit_rad,
+            } => write!(
+                f,
+                "torso beyond its bound: {angle_rad:.3} rad (limit ±{limit_rad} rad)"
+            ),
+            FallReason::Stopped { since_s, limit_s } => write!(
+                f,
+                "stopped walking: no step for {since_s:.1} s (limit {limit_s} s)"
+            ),
+            FallReason::GroundContact { point, x_m } => {
+                write!(f, "{} touched the ground at x = {x_m:.3} m", point.name())
+            }
+            FallReason::Diverged { what } => write!(f, "numerical divergence: {what}"),
+        }
+    }
+}
+
+impl Serialize for FallReason {
+    /// As its message: what `Status` serialised when the reason was text.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
 }
 
 /// A walk in progress.
@@ -168,11 +330,20 @@ impl Walker {
 
     /// The summary of the walk so far: section 4's numbers.
     pub fn summary(&self) -> Summary {
-        let reason = match &self.status {
-            Status::Fallen { reason, .. } => Some(reason.clone()),
+        Summary::new(
+            &self.metrics,
+            self.time(),
+            self.fall_reason().map(|r| r.to_string()),
+            self.trace_hash(),
+        )
+    }
+
+    /// Why the walk ended, if it has.
+    pub fn fall_reason(&self) -> Option<&FallReason> {
+        match &self.status {
+            Status::Fallen { reason, .. } => Some(reason),
             Status::Walking => None,
-        };
-        Summary::new(&self.metrics, self.time(), reason, self.trace_hash())
+        }
     }
 
     /// Has the walker fallen?
@@ -260,7 +431,7 @@ impl Walker {
                 Err(div) => {
                     self.status = Status::Fallen {
                         time: div.time,
-                        reason: format!("numerical divergence: {}", div.reason),
+                        reason: FallReason::Diverged { what: div.reason },
                     };
                     break;
                 }
@@ -320,40 +491,40 @@ impl Walker {
     }
 
     /// The fall criteria, on the true state.
-    fn fall_check(&self) -> Option<String> {
+    fn fall_check(&self) -> Option<FallReason> {
         let pose = &self.sim.data.pose;
         let m = &self.sim.model;
         let t = &self.sim.terrain;
         let hip = pose.point(&m.hip);
         let clearance = hip[1] - t.height(hip[0]);
         if clearance < self.setup.fall.min_hip_height {
-            return Some(format!(
-                "hip too low: {clearance:.3} m above the ground (limit {} m)",
-                self.setup.fall.min_hip_height
-            ));
+            return Some(FallReason::HipLow {
+                clearance_m: clearance,
+                limit_m: self.setup.fall.min_hip_height,
+            });
         }
         let torso = pose.phi[2];
         if torso.abs() > self.setup.fall.max_torso {
-            return Some(format!(
-                "torso beyond its bound: {torso:.3} rad (limit ±{} rad)",
-                self.setup.fall.max_torso
-            ));
+            return Some(FallReason::Torso {
+                angle_rad: torso,
+                limit_rad: self.setup.fall.max_torso,
+            });
         }
         let since = self.sim.state.time - self.metrics.last_touchdown();
         if since > self.setup.fall.max_step_time {
-            return Some(format!(
-                "stopped walking: no step for {since:.1} s (limit {} s)",
-                self.setup.fall.max_step_time
-            ));
+            return Some(FallReason::Stopped {
+                since_s: since,
+                limit_s: self.setup.fall.max_step_time,
+            });
         }
-        for (name, c) in [
-            ("support knee", &m.knee_st),
-            ("swing knee", &m.knee_sw),
-            ("torso", &m.torso_top),
+        for (point, c) in [
+            (BodyPoint::SupportKnee, &m.knee_st),
+            (BodyPoint::SwingKnee, &m.knee_sw),
+            (BodyPoint::Torso, &m.torso_top),
         ] {
             let p = pose.point(c);
             if p[1] < t.height(p[0]) {
-                return Some(format!("{name} touched the ground at x = {:.3} m", p[0]));
+                return Some(FallReason::GroundContact { point, x_m: p[0] });
             }
         }
         None
@@ -385,3 +556,65 @@ pub fn substeps(control_dt: f64, dt: f64) -> Result<usize, Error> {
 
 /// Relative tolerance of "whole multiple" in [`substeps`] (1e-3 / 1e-4 is 9.999999999999998).
 const SUBSTEP_TOLERANCE: f64 = 1e-6;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fall_messages_read_as_before_and_name_their_kind() {
+        let cases = [
+            (
+                FallReason::HipLow {
+                    clearance_m: 0.4,
+                    limit_m: 0.5,
+                },
+                "hip too low: 0.400 m above the ground (limit 0.5 m)",
+                "hip_low",
+            ),
+            (
+                FallReason::Torso {
+                    angle_rad: -0.7,
+                    limit_rad: 0.6,
+                },
+                "torso beyond its bound: -0.700 rad (limit ±0.6 rad)",
+                "torso",
+            ),
+            (
+                FallReason::Stopped {
+                    since_s: 3.14,
+                    limit_s: 3.0,
+                },
+                "stopped walking: no step for 3.1 s (limit 3 s)",
+                "stopped",
+            ),
+            (
+                FallReason::GroundContact {
+                    point: BodyPoint::SwingKnee,
+                    x_m: 1.0,
+                },
+                "swing knee touched the ground at x = 1.000 m",
+                "ground_contact",
+            ),
+            (
+                FallReason::Diverged {
+                    what: "x_c became NaN (numerical divergence)".into(),
+                },
+                "numerical divergence: x_c became NaN (numerical divergence)",
+                "diverged",
+            ),
+        ];
+        for (reason, text, kind) in cases {
+            assert_eq!(reason.to_string(), text);
+            assert_eq!(reason.kind().name(), kind);
+            assert_eq!(FallKind::ALL[reason.kind().index()], reason.kind());
+            // Serialised as its message, as the text reason was.
+            let status = Status::Fallen { time: 1.5, reason };
+            let json = serde_json::to_string(&status).unwrap();
+            assert_eq!(
+                json,
+                format!("{{\"Fallen\":{{\"time\":1.5,\"reason\":\"{text}\"}}}}")
+            );
+        }
+    }
+}

@@ -170,7 +170,7 @@ impl Robustness {
     pub fn set_def(&mut self, mut def: SweepDef) -> Result<(), String> {
         def.preset = None;
         let metric = match def.metric.as_deref() {
-            Some(m) => Metric::by_name(m)?,
+            Some(m) => Metric::by_name(m).map_err(|e| e.to_string())?,
             None => self.metric,
         };
         if def.axes.is_empty() {

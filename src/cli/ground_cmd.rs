@@ -4,6 +4,7 @@
 //! that meets the table. One JSON object on stdout; with `--out`, `results.jsonl` (the sweep's
 //! rows), `ground.csv`, `ground.json` and `ground.png`.
 
+use super::output::{self, Staged};
 use super::{preset_arg, CliError};
 use crate::analysis_figures;
 use biped_core::analysis::ground::{self, Generalisation, GroundCell, GroundGrid};
@@ -41,11 +42,12 @@ pub struct GroundArgs {
     out: Option<PathBuf>,
 }
 
-fn axis(flag: &str, t: &str) -> Result<(f64, f64, u64), CliError> {
+fn axis(flag: &'static str, t: &str) -> Result<(f64, f64, u64), CliError> {
     let bad = || {
-        CliError(format!(
-            "--{flag}: '{t}' is not LO:HI:N with 0 < LO < HI and N ≥ 2"
-        ))
+        CliError::flag(
+            flag,
+            format!("'{t}' is not LO:HI:N with 0 < LO < HI and N ≥ 2"),
+        )
     };
     let f: Vec<&str> = t.split(':').map(str::trim).collect();
     if f.len() != 3 {
@@ -65,19 +67,18 @@ pub fn run(a: GroundArgs) -> Result<(), CliError> {
     let mut base = preset_arg::resolve(&a.preset, &a.set)?;
     base.until = None;
     if !base.events.is_empty() {
-        return Err(CliError(
-            "--preset: the ground study runs section 4's table; remove the timed events (e=…)"
-                .into(),
+        return Err(CliError::Usage(
+            "--preset: the ground study runs section 4's table; remove the timed events (e=…)",
         ));
     }
     let grid = GroundGrid {
-        kn: axis("kn", &a.kn)?,
-        dn: axis("dn", &a.dn)?,
+        kn: axis("--kn", &a.kn)?,
+        dn: axis("--dn", &a.dn)?,
     };
     let sweep = Sweep::new(&ground::sweep_def(&fragment(&base), &grid))
-        .map_err(|e| CliError(format!("ground: {e}")))?;
+        .map_err(|e| CliError::input("ground: ", e))?;
     let td = ground::touchdown(&base, ground::TABLE_DURATION_S)
-        .map_err(|e| CliError(format!("ground: {e}")))?;
+        .map_err(|e| CliError::input("ground: ", e))?;
     let pool = super::thread_pool(a.jobs)?;
     let progress = std::io::stderr().is_terminal().then(|| {
         indicatif::ProgressBar::new(sweep.runs() as u64).with_style(
@@ -124,19 +125,16 @@ pub fn run(a: GroundArgs) -> Result<(), CliError> {
     let json = serde_json::to_value(&summary)?;
     let mut written = None;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
+        let s = Staged::begin(dir, "ground", GROUND_FILES)?;
         let mut files = Vec::new();
         let mut write = |name: &str, bytes: &[u8]| -> Result<(), CliError> {
-            let p = dir.join(name);
-            std::fs::write(&p, bytes)
-                .map_err(|e| CliError(format!("cannot write {}: {e}", p.display())))?;
-            files.push(p.display().to_string());
+            output::write_file(s.dir(), name, bytes)?;
+            files.push(s.final_path(name));
             Ok(())
         };
         let mut jsonl = String::new();
         for r in &rows {
-            jsonl.push_str(&serde_json::to_string(r)?);
+            jsonl.push_str(&super::sweep_files::row_line(r)?);
             jsonl.push('\n');
         }
         write("results.jsonl", jsonl.as_bytes())?;
@@ -146,9 +144,9 @@ pub fn run(a: GroundArgs) -> Result<(), CliError> {
             "ground.json",
             (serde_json::to_string_pretty(&full)? + "\n").as_bytes(),
         )?;
-        let png = dir.join("ground.png");
-        analysis_figures::ground(&png, &summary, &cells).map_err(CliError)?;
-        files.push(png.display().to_string());
+        analysis_figures::ground(&s.dir().join("ground.png"), &summary, &cells)?;
+        files.push(s.final_path("ground.png"));
+        s.commit()?;
         written = Some(files);
     }
     super::print_report(json, written, t0)
@@ -162,9 +160,9 @@ fn generalise(c: &GroundCell) -> Result<Generalisation, CliError> {
     for (case, sets) in &cases {
         let p = case
             .preset(sets)
-            .map_err(|e| CliError(format!("ground: {}: {e}", case.name)))?;
+            .map_err(|e| CliError::input(format!("ground: {}: ", case.name), e))?;
         let s = run::walk(&p, ground::TABLE_DURATION_S, |_| {})
-            .map_err(|e| CliError(format!("ground: {}: {e}", case.name)))?
+            .map_err(|e| CliError::input(format!("ground: {}: ", case.name), e))?
             .summary();
         if let Some(why) = ground::generalisation_failure(&s, case.v_des) {
             failures.push(format!("{}: {why}", case.name));
@@ -176,6 +174,9 @@ fn generalise(c: &GroundCell) -> Result<Generalisation, CliError> {
         failures,
     })
 }
+
+/// Every name the ground study's `--out` holds.
+const GROUND_FILES: &[&str] = &["results.jsonl", "ground.csv", "ground.json", "ground.png"];
 
 fn csv(cells: &[GroundCell]) -> String {
     let mut s = String::from(

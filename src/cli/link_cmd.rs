@@ -1,6 +1,6 @@
 //! `biped link`: the share link of a preset (of a comparison, when the link given is one).
 
-use super::{preset_arg, CliError};
+use super::{output, preset_arg, CliError};
 use biped_core::preset::{comparison_fragment, link};
 
 #[derive(clap::Args, Debug)]
@@ -22,9 +22,8 @@ pub fn run(a: LinkArgs) -> Result<(), CliError> {
     match other {
         Some(o) => {
             let base = a.base_url.split('#').next().unwrap_or(&a.base_url);
-            println!("{base}#{}", comparison_fragment(&p, &o));
+            output::print_line(&format!("{base}#{}", comparison_fragment(&p, &o)))
         }
-        None => println!("{}", link(&a.base_url, &p)),
+        None => output::print_line(&link(&a.base_url, &p)),
     }
-    Ok(())
 }

@@ -2,17 +2,26 @@
 //! trace and figures), `link` (a share link), `params` and `sweep` (robustness maps), and the
 //! analyses `push-recovery`, `stability` and `ground`.
 //!
-//! Errors never panic: every failure is reported as one line on stderr with exit code 2.
+//! Errors never panic: every failure is reported as one line on stderr with exit code 2
+//! ([`CliError`]); a closed stdout ends a command quietly (exit 141, as a Unix tool killed by
+//! SIGPIPE); outputs are written whole or not at all ([`output`]).
 
+mod error;
 mod ground_cmd;
 mod link_cmd;
+mod merge_cmd;
 mod model_cmd;
+pub mod ordered;
+pub mod output;
 pub mod params_cmd;
 mod preset_arg;
 mod push_cmd;
 mod run_cmd;
 mod stability_cmd;
 mod sweep_cmd;
+mod sweep_files;
+
+pub use error::{CliError, ShardProblem};
 
 /// Where `serve` puts the app; links default to it.
 pub use crate::DEFAULT_BASE_URL;
@@ -53,7 +62,6 @@ enum Command {
     Ground(ground_cmd::GroundArgs),
 }
 
-/// A rayon pool of `jobs` threads (default: every core).
 /// Prints an analysis command's one JSON object: `json` with the files it wrote (when it wrote
 /// any) and its wall time.
 pub(crate) fn print_report(
@@ -67,31 +75,45 @@ pub(crate) fn print_report(
         }
         o.insert("wall_s".into(), t0.elapsed().as_secs_f64().into());
     }
-    println!("{}", serde_json::to_string(&json)?);
-    Ok(())
+    output::print_json(&json)
 }
 
-pub(crate) fn thread_pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
-    let jobs = match jobs {
-        Some(0) => return Err(CliError("--jobs: N = 0: give at least one thread".into())),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+/// A line on stderr that is not an error (`biped: notice: …`); lost, not a panic, if stderr
+/// is gone.
+pub(crate) fn notice(message: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "biped: notice: {message}");
+}
+
+/// The threads `--jobs` asks for: every core by default, at most every core (more would only
+/// cost memory and start-up time; a larger value is clamped with a notice).
+pub(crate) fn jobs(asked: Option<usize>) -> Result<usize, CliError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match asked {
+        Some(0) => Err(CliError::flag("--jobs", "N = 0: give at least one thread")),
+        Some(n) if n > cores => {
+            notice(&format!(
+                "--jobs {n} is more than the {cores} cores here: using {cores}"
+            ));
+            Ok(cores)
+        }
+        Some(n) => Ok(n),
+        None => Ok(cores),
+    }
+}
+
+/// A rayon pool of [`jobs`] threads.
+pub(crate) fn thread_pool(asked: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
+    let jobs = jobs(asked)?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| CliError(format!("cannot start {jobs} threads: {e}")))
+        .map_err(|source| CliError::Threads { jobs, source })
 }
 
-/// A failure to report: one line, exit code 2.
-#[derive(Debug)]
-pub struct CliError(pub String);
-
-impl<T: std::fmt::Display> From<T> for CliError {
-    fn from(e: T) -> Self {
-        CliError(e.to_string())
-    }
-}
+/// Exit code of a command whose stdout reader went away: what a shell reports for a Unix tool
+/// killed by SIGPIPE (128 + 13).
+pub const EXIT_PIPE_CLOSED: i32 = 141;
 
 /// Runs the command line; returns the process exit code.
 pub fn main() -> i32 {
@@ -103,7 +125,7 @@ pub fn main() -> i32 {
             .map(|s| s.to_string())
             .or_else(|| info.payload().downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown".into());
-        eprintln!("biped: internal error: {msg} (please report this)");
+        error_line(&format!("internal error: {msg} (please report this)"));
     }));
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -111,8 +133,14 @@ pub fn main() -> i32 {
             use clap::error::ErrorKind;
             match e.kind() {
                 ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-                    let _ = e.print();
-                    return 0;
+                    return match e.print() {
+                        Err(io) if io.kind() == std::io::ErrorKind::BrokenPipe => EXIT_PIPE_CLOSED,
+                        Err(io) => {
+                            error_line(&CliError::Stdout(io).to_string());
+                            2
+                        }
+                        Ok(()) => 0,
+                    };
                 }
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
                     let _ = e.print();
@@ -128,7 +156,7 @@ pub fn main() -> i32 {
                         .collect();
                     let line = head.join(" ");
                     let line = line.trim_start_matches("error: ");
-                    eprintln!("biped: {line} (see biped --help)");
+                    error_line(&format!("{line} (see biped --help)"));
                     return 2;
                 }
             }
@@ -146,11 +174,18 @@ pub fn main() -> i32 {
     };
     match result {
         Ok(()) => 0,
-        Err(CliError(msg)) => {
-            for line in msg.lines() {
-                eprintln!("biped: {line}");
+        Err(CliError::StdoutClosed) => EXIT_PIPE_CLOSED,
+        Err(e) => {
+            for line in e.to_string().lines() {
+                error_line(line);
             }
             2
         }
     }
+}
+
+/// One line on stderr after `biped: ` (nothing, rather than a panic, if stderr is gone).
+fn error_line(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "biped: {line}");
 }

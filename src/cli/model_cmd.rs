@@ -1,6 +1,6 @@
 //! `biped model`: the dynamics of one state as JSON.
 
-use super::CliError;
+use super::{output, CliError};
 use biped_core::dynamics::{bias, gravity, mass_matrix};
 use biped_core::model::{Model, NQ};
 use serde::Deserialize;
@@ -24,17 +24,18 @@ struct StateJson {
 
 fn seven(name: &str, v: &[f64]) -> Result<[f64; NQ], CliError> {
     if v.len() != NQ {
-        return Err(CliError(format!(
-            "--state: \"{name}\" must have 7 numbers, got {}",
-            v.len()
-        )));
+        return Err(CliError::flag(
+            "--state",
+            format!("\"{name}\" must have 7 numbers, got {}", v.len()),
+        ));
     }
     let mut out = [0.0; NQ];
     for (i, x) in v.iter().enumerate() {
         if !x.is_finite() {
-            return Err(CliError(format!(
-                "--state: \"{name}\"[{i}] is not a finite number"
-            )));
+            return Err(CliError::flag(
+                "--state",
+                format!("\"{name}\"[{i}] is not a finite number"),
+            ));
         }
         out[i] = *x;
     }
@@ -55,7 +56,7 @@ fn parse_state(text: &str) -> Result<([f64; NQ], [f64; NQ]), CliError> {
         } else {
             " (expected {\"q\":[7 numbers],\"qd\":[7 numbers]})"
         };
-        CliError(format!("--state is not valid: {e}{hint}"))
+        CliError::StateJson { source: e, hint }
     })?;
     let q = seven("q", &s.q)?;
     let qd = match s.qd {
@@ -69,8 +70,33 @@ pub fn run(a: ModelArgs) -> Result<(), CliError> {
     let (q, qd) = parse_state(&a.state)?;
     let model = Model::table1();
     let out = model_json(&model, &q, &qd);
-    println!("{}", serde_json::to_string(&out)?);
-    Ok(())
+    if let Some(quantity) = first_non_finite(&out, String::new()) {
+        return Err(CliError::Overflow { quantity });
+    }
+    output::print_json(&out)
+}
+
+/// The path (`bias[2]`, `energy.kinetic`) of the first value of `v` that is not a finite
+/// number: serde_json writes NaN and the infinities as `null`, so a null is one.
+fn first_non_finite(v: &serde_json::Value, at: String) -> Option<String> {
+    use serde_json::Value;
+    match v {
+        Value::Null => Some(at),
+        Value::Number(n) => (!n.as_f64().is_some_and(f64::is_finite)).then_some(at),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| first_non_finite(x, format!("{at}[{i}]"))),
+        Value::Object(o) => o.iter().find_map(|(k, x)| {
+            let path = if at.is_empty() {
+                k.clone()
+            } else {
+                format!("{at}.{k}")
+            };
+            first_non_finite(x, path)
+        }),
+        _ => None,
+    }
 }
 
 /// The JSON object printed by `biped model`.

@@ -1,7 +1,7 @@
 //! `biped params`: the parameter registry — every key `--set` and share links accept, with unit,
 //! range, default, meaning and paper equation. `--markdown` prints the README's table.
 
-use super::CliError;
+use super::{output, CliError};
 use biped_core::preset::{builtin, Kind, PARAMS};
 
 #[derive(clap::Args, Debug)]
@@ -46,19 +46,19 @@ pub fn markdown() -> String {
 
 pub fn run(a: ParamsArgs) -> Result<(), CliError> {
     if a.markdown {
-        print!("{}", markdown());
-        return Ok(());
+        return output::print_text(&markdown());
     }
     let base = builtin("paper").expect("paper preset");
+    let mut text = String::new();
     for p in PARAMS {
-        println!(
-            "{:<8} {:<10} {:>14} {:<10} {}",
+        text.push_str(&format!(
+            "{:<8} {:<10} {:>14} {:<10} {}\n",
             p.key,
             p.group,
             p.format(base.get(p)),
             p.unit,
             p.doc
-        );
+        ));
     }
-    Ok(())
+    output::print_text(&text)
 }

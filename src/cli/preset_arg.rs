@@ -16,11 +16,11 @@ pub fn resolve(preset: &str, sets: &[String]) -> Result<Preset, CliError> {
 pub fn resolve_pair(preset: &str, sets: &[String]) -> Result<(Preset, Option<Preset>), CliError> {
     run::preset_pair_with(preset, sets).map_err(|e| match e {
         biped_core::Error::Link(_) | biped_core::Error::UnknownPreset { .. } => {
-            CliError(e.to_string())
+            CliError::input("", e)
         }
         e if e.key().is_some() || matches!(e, biped_core::Error::NotAnAssignment { .. }) => {
-            CliError(format!("--set {e}"))
+            CliError::input("--set ", e)
         }
-        e => CliError(format!("invalid preset: {e}")),
+        e => CliError::input("invalid preset: ", e),
     })
 }

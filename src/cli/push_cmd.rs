@@ -2,6 +2,7 @@
 //! of a settled step (`biped_core::analysis::push`), every phase and direction on its own core;
 //! one JSON object on stdout, with `--out` also `push.json` and `push.png`.
 
+use super::output::{self, Staged};
 use super::{preset_arg, CliError};
 use crate::analysis_figures;
 use biped_core::analysis::push::{self, Direction, PushOptions};
@@ -58,10 +59,19 @@ pub fn run(a: PushArgs) -> Result<(), CliError> {
         settled_window_s: a.settled_window,
         resolution_ns: a.resolution,
     };
-    opts.validate()
-        .map_err(|e| CliError(format!("--{}", e.to_string().replace('_', "-"))))?;
+    opts.validate().map_err(|e| match e {
+        // The option's name as the flag spells it.
+        biped_core::Error::Analysis { part, message } => CliError::Input {
+            at: "--".into(),
+            source: biped_core::Error::Analysis {
+                part: part.replace('_', "-"),
+                message,
+            },
+        },
+        e => CliError::input("--", e),
+    })?;
     let pool = super::thread_pool(a.jobs)?;
-    let prep = push::prepare(&p, &opts).map_err(|e| CliError(format!("push-recovery: {e}")))?;
+    let prep = push::prepare(&p, &opts).map_err(|e| CliError::input("push-recovery: ", e))?;
     let jobs: Vec<(usize, Direction)> = (0..opts.phases)
         .flat_map(|i| [(i, Direction::Forward), (i, Direction::Backward)])
         .collect();
@@ -71,19 +81,21 @@ pub fn run(a: PushArgs) -> Result<(), CliError> {
                 .map(|&(i, d)| push::search(&prep, i, d))
                 .collect::<Result<Vec<_>, _>>()
         })
-        .map_err(|e| CliError(format!("push-recovery: {e}")))?;
-    let report = push::report(&prep, &searches)?;
+        .map_err(|e| CliError::input("push-recovery: ", e))?;
+    let report =
+        push::report(&prep, &searches).map_err(|e| CliError::input("push-recovery: ", e))?;
     let json = serde_json::to_value(&report)?;
     let mut files = None;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
-        let png = dir.join("push.png");
-        analysis_figures::push(&png, &report).map_err(CliError)?;
-        let path = dir.join("push.json");
-        std::fs::write(&path, serde_json::to_string_pretty(&json)? + "\n")
-            .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
-        files = Some(vec![path.display().to_string(), png.display().to_string()]);
+        let s = Staged::begin(dir, "push-recovery", &["push.json", "push.png"])?;
+        analysis_figures::push(&s.dir().join("push.png"), &report)?;
+        output::write_file(
+            s.dir(),
+            "push.json",
+            (serde_json::to_string_pretty(&json)? + "\n").as_bytes(),
+        )?;
+        files = Some(vec![s.final_path("push.json"), s.final_path("push.png")]);
+        s.commit()?;
     }
     super::print_report(json, files, t0)
 }

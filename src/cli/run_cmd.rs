@@ -3,6 +3,7 @@
 //! carries its comparison run as `a=`), with both summaries, the A/B table and figures with both
 //! runs overlaid.
 
+use super::output::{self, check_space, Staged};
 use super::{preset_arg, CliError};
 use crate::figures::{self, FigureInput, Overlay};
 use biped_core::compare::compare;
@@ -36,7 +37,8 @@ pub struct RunArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
     /// Write summary.json, trace.csv and the figures into this directory (a comparison: a/ and
-    /// b/ with each run's files, and the overlaid figures).
+    /// b/ with each run's files, and the overlaid figures). An earlier run's directory is
+    /// replaced as a whole once the new one is complete.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Base URL of the share link in the summary.
@@ -44,15 +46,47 @@ pub struct RunArgs {
     base_url: String,
 }
 
+/// Version of the summary's keys (`schema` in the JSON). Keys are only ever added: a renamed
+/// key stays under its old name too ([`LEGACY_KEYS`]).
+pub const SUMMARY_SCHEMA: u32 = 1;
+
+/// Keys of earlier releases, written beside the names that replaced them: (old, current).
+/// Each is the same number: the window of `torso_max_abs_recent_rad` is 5 s and the bound of
+/// `fy_over_bound_s` is 2000 N (tests/outputs.rs checks both).
+pub const LEGACY_KEYS: &[(&str, &str)] = &[
+    ("torso_max_abs_last_5s_rad", "torso_max_abs_recent_rad"),
+    ("fy_over_2000_s", "fy_over_bound_s"),
+];
+
+/// Every name `--out` holds (either kind of run), for [`Staged::begin`].
+fn out_names() -> Vec<&'static str> {
+    let mut names = vec!["summary.json", "trace.csv", "steps.csv", "a", "b"];
+    names.extend(figures::FILES);
+    names
+}
+
+/// Bytes of `trace.csv` per control sample, about (0.9–1.0 kB measured; the check errs high).
+const TRACE_ROW_BYTES: u64 = 1_100;
+/// Room for the figures, `steps.csv` and `summary.json`.
+const FIXED_BYTES: u64 = 5_000_000;
+
+/// The disk `--out` needs for walks of these durations at this control period.
+fn space_needed(walks: &[(f64, f64)]) -> (u64, String) {
+    let samples: f64 = walks.iter().map(|(d, cdt)| (d / cdt).ceil()).sum();
+    (
+        (samples * TRACE_ROW_BYTES as f64) as u64 + FIXED_BYTES,
+        format!("{samples:.0} rows of trace.csv"),
+    )
+}
+
 pub fn run(a: RunArgs) -> Result<(), CliError> {
     let (main, named) = preset_arg::resolve_pair(&a.preset, &a.set)?;
     match (&a.compare, named) {
-        (Some(_), Some(_)) => Err(CliError(
-            "--preset already names a comparison run (a=…): give --compare or a link with a=, not both"
-                .into(),
+        (Some(_), Some(_)) => Err(CliError::Usage(
+            "--preset already names a comparison run (a=…): give --compare or a link with a=, not both",
         )),
         (Some(b), None) => {
-            let b = run::resolve(b).map_err(|e| CliError(format!("--compare: {e}")))?;
+            let b = run::resolve(b).map_err(|e| CliError::input("--compare: ", e))?;
             comparison(&a, &main, &b)
         }
         // A comparison link shows run B and carries run A.
@@ -62,25 +96,56 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
 }
 
 fn single(a: &RunArgs, preset: &Preset) -> Result<(), CliError> {
-    let duration = run::duration(preset, a.duration).map_err(|e| CliError(format!("--{e}")))?;
-    let done = walk_one(preset, duration, a.out.as_deref(), &a.base_url, "")?;
-    let mut json = done.json;
-    if let Some(dir) = &a.out {
-        let input = figure_input(preset, &done.samples, &done.walker, None);
-        let figs = figures::write_all(dir, &input).map_err(CliError)?;
-        if let Some(obj) = json.as_object_mut() {
-            obj.insert("figures".into(), figs.into());
+    let duration = run::duration(preset, a.duration).map_err(|e| CliError::input("--", e))?;
+    let staged = match &a.out {
+        Some(dir) => {
+            let (need, what) = space_needed(&[(duration, preset.control.control_dt)]);
+            check_space(dir, need, what)?;
+            Some(Staged::begin(dir, "run", &out_names())?)
         }
+        None => None,
+    };
+    let dir = staged.as_ref().map(|s| s.dir().to_path_buf());
+    let done = walk_one(preset, duration, dir.as_deref(), &a.base_url, "")?;
+    let mut json = done.json;
+    if let (Some(s), Some(dir)) = (staged, &dir) {
+        let input = figure_input(preset, &done.samples, &done.walker, None);
+        let figs = figures::write_all(dir, &input)?;
+        json["figures"] = final_paths(&s, &figs).into();
         write_json(&dir.join("summary.json"), &json)?;
+        s.commit()?;
     }
-    println!("{}", serde_json::to_string(&json)?);
-    Ok(())
+    output::print_json(&json)
+}
+
+/// The figures' paths as they will be once the staged directory is in place.
+fn final_paths(s: &Staged, written: &[String]) -> Vec<String> {
+    written
+        .iter()
+        .map(|p| {
+            let name = std::path::Path::new(p)
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            s.final_path(&name)
+        })
+        .collect()
 }
 
 fn comparison(a: &RunArgs, pa: &Preset, pb: &Preset) -> Result<(), CliError> {
-    let da = run::duration(pa, a.duration).map_err(|e| CliError(format!("A: --{e}")))?;
-    let db = run::duration(pb, a.duration).map_err(|e| CliError(format!("B: --{e}")))?;
-    let sub = |name: &str| a.out.as_ref().map(|d| d.join(name));
+    let da = run::duration(pa, a.duration).map_err(|e| CliError::input("A: --", e))?;
+    let db = run::duration(pb, a.duration).map_err(|e| CliError::input("B: --", e))?;
+    let staged = match &a.out {
+        Some(dir) => {
+            let (need, what) =
+                space_needed(&[(da, pa.control.control_dt), (db, pb.control.control_dt)]);
+            check_space(dir, need, what)?;
+            Some(Staged::begin(dir, "run", &out_names())?)
+        }
+        None => None,
+    };
+    let dir = staged.as_ref().map(|s| s.dir().to_path_buf());
+    let sub = |name: &str| dir.as_ref().map(|d| d.join(name));
     let (dir_a, dir_b) = (sub("a"), sub("b"));
     let ra = walk_one(pa, da, dir_a.as_deref(), &a.base_url, "A: ")?;
     let rb = walk_one(pb, db, dir_b.as_deref(), &a.base_url, "B: ")?;
@@ -88,13 +153,14 @@ fn comparison(a: &RunArgs, pa: &Preset, pb: &Preset) -> Result<(), CliError> {
     let frag = comparison_fragment(pb, pa);
     let base = a.base_url.split('#').next().unwrap_or(&a.base_url);
     let mut json = serde_json::json!({
+        "schema": SUMMARY_SCHEMA,
         "a": ra.json,
         "b": rb.json,
         "compare": table,
         "preset": frag,
         "link": format!("{base}#{frag}"),
     });
-    if let (Some(dir), Some(da), Some(db)) = (&a.out, &dir_a, &dir_b) {
+    if let (Some(s), Some(dir), Some(da), Some(db)) = (staged, &dir, &dir_a, &dir_b) {
         write_json(&da.join("summary.json"), &json["a"])?;
         write_json(&db.join("summary.json"), &json["b"])?;
         let overlay = Overlay {
@@ -102,12 +168,12 @@ fn comparison(a: &RunArgs, pa: &Preset, pb: &Preset) -> Result<(), CliError> {
             label: "A".into(),
         };
         let input = figure_input(pb, &rb.samples, &rb.walker, Some(overlay));
-        let figs = figures::write_all(dir, &input).map_err(CliError)?;
-        json["figures"] = figs.into();
+        let figs = figures::write_all(dir, &input)?;
+        json["figures"] = final_paths(&s, &figs).into();
         write_json(&dir.join("summary.json"), &json)?;
+        s.commit()?;
     }
-    println!("{}", serde_json::to_string(&json)?);
-    Ok(())
+    output::print_json(&json)
 }
 
 /// One finished walk: the walker, the samples kept for figures, its summary as JSON.
@@ -115,6 +181,29 @@ struct Walked {
     walker: Walker,
     samples: Vec<Sample>,
     json: serde_json::Value,
+}
+
+/// The summary as `biped run` reports it: the core's summary, the schema, the keys of earlier
+/// releases beside their new names, and the run's duration, preset and link.
+fn summary_json(
+    walker: &Walker,
+    duration: f64,
+    preset: &Preset,
+    base_url: &str,
+) -> Result<serde_json::Value, CliError> {
+    let mut json = serde_json::to_value(walker.summary())?;
+    if let Some(obj) = json.as_object_mut() {
+        for (old, new) in LEGACY_KEYS {
+            if let Some(v) = obj.get(*new).cloned() {
+                obj.insert((*old).into(), v);
+            }
+        }
+        obj.insert("schema".into(), SUMMARY_SCHEMA.into());
+        obj.insert("duration_s".into(), duration.into());
+        obj.insert("preset".into(), fragment(preset).into());
+        obj.insert("link".into(), link(base_url, preset).into());
+    }
+    Ok(json)
 }
 
 /// Walks `preset` for `duration` s; with `dir`, writes trace.csv and steps.csv there. `who`
@@ -128,13 +217,12 @@ fn walk_one(
 ) -> Result<Walked, CliError> {
     let mut csv = match dir {
         Some(dir) => {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir).map_err(|e| CliError::io("create", dir, e))?;
             let path = dir.join("trace.csv");
-            let f = std::fs::File::create(&path)
-                .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
+            let f = std::fs::File::create(&path).map_err(|e| CliError::io("write", &path, e))?;
             let mut w = std::io::BufWriter::new(f);
-            w.write_all(csv_header().as_bytes())?;
+            w.write_all(csv_header().as_bytes())
+                .map_err(|e| CliError::io("write", &path, e))?;
             Some((w, path))
         }
         None => None,
@@ -155,10 +243,12 @@ fn walk_one(
     let mut io_error: Option<std::io::Error> = None;
     let walker = run::walk(preset, duration, |s| {
         if let Some((w, _)) = csv.as_mut() {
-            row.clear();
-            csv_row(&mut row, s);
-            if let Err(e) = w.write_all(row.as_bytes()) {
-                io_error.get_or_insert(e);
+            if io_error.is_none() {
+                row.clear();
+                csv_row(&mut row, s);
+                if let Err(e) = w.write_all(row.as_bytes()) {
+                    io_error = Some(e);
+                }
             }
         }
         if keep && s.time <= FIGURE_SPAN {
@@ -172,27 +262,19 @@ fn walk_one(
         }
     })
     .map_err(|e| match e {
-        biped_core::Error::Event { .. } => CliError(format!("{who}{e}")),
-        e => CliError(format!("{who}invalid preset: {e}")),
+        biped_core::Error::Event { .. } => CliError::input(who, e),
+        e => CliError::input(format!("{who}invalid preset: "), e),
     })?;
     if let Some(pb) = progress {
         pb.finish_and_clear();
     }
-    if let Some(e) = io_error {
-        return Err(CliError(format!("writing trace.csv failed: {e}")));
-    }
-    let mut json = serde_json::to_value(walker.summary())?;
-    if let Some(obj) = json.as_object_mut() {
-        obj.insert("duration_s".into(), duration.into());
-        obj.insert("preset".into(), fragment(preset).into());
-        obj.insert("link".into(), link(base_url, preset).into());
-    }
+    let json = summary_json(&walker, duration, preset, base_url)?;
     if let (Some(dir), Some((mut w, path))) = (dir, csv) {
-        w.flush()
-            .map_err(|e| CliError(format!("writing {} failed: {e}", path.display())))?;
-        let steps_path = dir.join("steps.csv");
-        std::fs::write(&steps_path, steps_csv(&walker))
-            .map_err(|e| CliError(format!("cannot write {}: {e}", steps_path.display())))?;
+        if let Some(e) = io_error {
+            return Err(CliError::io("write", &path, e));
+        }
+        w.flush().map_err(|e| CliError::io("write", &path, e))?;
+        output::write_file(dir, "steps.csv", steps_csv(&walker).as_bytes())?;
     }
     Ok(Walked {
         walker,
@@ -226,7 +308,7 @@ fn figure_input<'a>(
 
 fn write_json(path: &Path, v: &serde_json::Value) -> Result<(), CliError> {
     std::fs::write(path, serde_json::to_string_pretty(v)? + "\n")
-        .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))
+        .map_err(|e| CliError::io("write", path, e))
 }
 
 /// One row per step: touchdown time, duration, length, MSM time and speed, α, peak force.

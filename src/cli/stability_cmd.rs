@@ -2,6 +2,7 @@
 //! (`biped_core::analysis::stability`); one JSON object on stdout, with `--out` also
 //! `stability.json`, `return_map.png` and `floquet.png`.
 
+use super::output::{self, Staged};
 use super::{preset_arg, CliError};
 use crate::analysis_figures;
 use biped_core::analysis::stability::{self, StabilityOptions};
@@ -45,7 +46,7 @@ pub fn run(a: StabilityArgs) -> Result<(), CliError> {
         spread_duration_s: a.duration,
         ..StabilityOptions::default()
     };
-    let report = stability::analyse(&p, &opts).map_err(|e| match &e {
+    let report = stability::analyse(&p, &opts).map_err(|e| match e {
         biped_core::Error::Analysis { part, message } => {
             let flag = match part.as_str() {
                 "settle_steps" => "--settle-steps",
@@ -55,33 +56,37 @@ pub fn run(a: StabilityArgs) -> Result<(), CliError> {
                 "preset" => "--preset",
                 _ => "stability",
             };
-            CliError(format!("{flag}: {message}"))
+            CliError::Flag { flag, message }
         }
-        e => CliError(format!("stability: {e}")),
+        e => CliError::input("stability: ", e),
     })?;
     let json = serde_json::to_value(&report)?;
     let mut written = None;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
+        let s = Staged::begin(
+            dir,
+            "stability",
+            &["stability.json", "return_map.png", "floquet.png"],
+        )?;
         let mut files = Vec::new();
-        let rm = dir.join("return_map.png");
-        analysis_figures::return_map(&rm, &report).map_err(CliError)?;
-        files.push(rm.display().to_string());
+        analysis_figures::return_map(&s.dir().join("return_map.png"), &report)?;
+        files.push(s.final_path("return_map.png"));
         if !report.floquet.is_empty()
             || report
                 .two_step
                 .as_ref()
                 .is_some_and(|t| !t.floquet.is_empty())
         {
-            let fl = dir.join("floquet.png");
-            analysis_figures::floquet(&fl, &report).map_err(CliError)?;
-            files.push(fl.display().to_string());
+            analysis_figures::floquet(&s.dir().join("floquet.png"), &report)?;
+            files.push(s.final_path("floquet.png"));
         }
-        let path = dir.join("stability.json");
-        std::fs::write(&path, serde_json::to_string_pretty(&json)? + "\n")
-            .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
-        files.insert(0, path.display().to_string());
+        output::write_file(
+            s.dir(),
+            "stability.json",
+            (serde_json::to_string_pretty(&json)? + "\n").as_bytes(),
+        )?;
+        files.insert(0, s.final_path("stability.json"));
+        s.commit()?;
         written = Some(files);
     }
     super::print_report(json, written, t0)

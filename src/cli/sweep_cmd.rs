@@ -7,17 +7,18 @@
 //! - `cells.csv` and `map.png`: per-cell aggregates and the map, for a complete sweep only
 //!   (a single process, or a merge), computed from the rows as `results.jsonl` holds them.
 //!
-//! Every file is written to a temporary name and renamed, so a retried shard rewrites the same
-//! bytes and a killed one leaves no half-written file behind.
+//! The rows stream into `results.jsonl` as runs finish (in run order, whatever thread ran
+//! what), inside a staging directory beside `--out` that replaces it when the sweep is done
+//! (`output::Staged`); a killed sweep leaves `--out` as it was, and `--resume` continues the
+//! staged rows to the same bytes an uninterrupted sweep writes. `cells.csv` and `map.png` are
+//! derived from the finished `results.jsonl` in one pass (`sweep_files::derive`).
 
-use super::{preset_arg, CliError};
-use crate::sweep_map;
+use super::error::{CliError, ShardProblem};
+use super::output::{self, check_space, Journal, Staged};
+use super::sweep_files::{self, parse_row, read_info, row_line, SWEEP_FILES};
+use super::{merge_cmd, ordered, preset_arg};
 use biped_core::preset::fragment;
-use biped_core::sweep::{
-    AxisDef, CellStats, Cells, Metric, RunRow, SeedsDef, Sweep, SweepDef, TieDef, FALL_KINDS,
-};
-use rayon::prelude::*;
-use std::fmt::Write as _;
+use biped_core::sweep::{AxisDef, Metric, SeedsDef, Sweep, SweepDef, TieDef};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -33,8 +34,9 @@ pub struct SweepArgs {
 
 #[derive(clap::Subcommand, Debug)]
 enum SweepSub {
-    /// Merge shard outputs into exactly the files a single-process sweep writes.
-    Merge(MergeArgs),
+    /// Merge shard outputs into exactly the files a single-process sweep writes (every shard
+    /// and row checked first; nothing is written if one is refused).
+    Merge(merge_cmd::MergeArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -78,27 +80,18 @@ struct RunArgs {
     /// JOB_COMPLETION_INDEX; Slurm: SLURM_ARRAY_TASK_ID).
     #[arg(long, value_name = "N")]
     shards: Option<usize>,
-    /// Output directory.
+    /// Output directory (replaced as a whole when the sweep is done).
     #[arg(long, required = true)]
     out: Option<PathBuf>,
-}
-
-#[derive(clap::Args, Debug)]
-struct MergeArgs {
-    /// Output directory of the merged sweep.
+    /// Continue the interrupted sweep of --out (the same definition and shard) from its last
+    /// complete row, instead of starting afresh.
     #[arg(long)]
-    out: PathBuf,
-    /// The metric map.png is coloured by.
-    #[arg(long, default_value = "success")]
-    metric: String,
-    /// The shard directories (each written by `biped sweep --shard I/N`).
-    #[arg(required = true, value_name = "SHARD_DIR")]
-    dirs: Vec<PathBuf>,
+    resume: bool,
 }
 
 pub fn run(a: SweepArgs) -> Result<(), CliError> {
     match a.sub {
-        Some(SweepSub::Merge(m)) => merge(m),
+        Some(SweepSub::Merge(m)) => merge_cmd::merge(m),
         None => sweep(a.run),
     }
 }
@@ -110,7 +103,7 @@ fn shard_of(
     shards: Option<usize>,
     env: impl Fn(&str) -> Option<String>,
 ) -> Result<Option<(usize, usize)>, CliError> {
-    let bad = |m: String| CliError(format!("--shard: {m}"));
+    let bad = |m: String| CliError::flag("--shard", m);
     let int = |name: &str, v: &str| {
         v.trim()
             .parse::<usize>()
@@ -146,8 +139,8 @@ fn shard_of(
     }
     if let Some(n) = shards {
         let Some(i) = env("JOB_COMPLETION_INDEX") else {
-            return Err(CliError(
-                "--shards N needs the shard index from the environment (JOB_COMPLETION_INDEX or SLURM_ARRAY_TASK_ID), or use --shard I/N".into(),
+            return Err(CliError::Usage(
+                "--shards N needs the shard index from the environment (JOB_COMPLETION_INDEX or SLURM_ARRAY_TASK_ID), or use --shard I/N",
             ));
         };
         return Ok(Some((int("JOB_COMPLETION_INDEX", &i)?, n)));
@@ -155,10 +148,16 @@ fn shard_of(
     Ok(None)
 }
 
-fn sweep(a: RunArgs) -> Result<(), CliError> {
-    let t0 = Instant::now();
-    let out = a.out.clone().expect("clap requires --out");
-    let metric = Metric::by_name(&a.metric).map_err(|e| CliError(format!("--metric: {e}")))?;
+/// Bytes a row of `results.jsonl` takes, about (1.0–1.3 kB measured; the check errs high).
+const ROW_BYTES: u64 = 1_600;
+/// Bytes a line of `cells.csv` takes, about.
+const CELL_BYTES: u64 = 500;
+/// Room for `map.png` and `sweep.json`.
+const FIXED_BYTES: u64 = 4_000_000;
+
+/// The definition from the flags.
+fn definition(a: &RunArgs) -> Result<(Sweep, Metric), CliError> {
+    let metric = *Metric::by_name(&a.metric)?;
     let base = preset_arg::resolve(&a.preset, &a.set)?;
     let def = SweepDef {
         preset: Some(fragment(&base)),
@@ -167,13 +166,13 @@ fn sweep(a: RunArgs) -> Result<(), CliError> {
             .iter()
             .map(|t| AxisDef::parse(t))
             .collect::<Result<_, _>>()
-            .map_err(|e| CliError(format!("--axis {e}")))?,
+            .map_err(|e| CliError::input("--axis ", e))?,
         seeds: a
             .seeds
             .as_deref()
             .map(SeedsDef::parse)
             .transpose()
-            .map_err(|e| CliError(format!("--{e}")))?,
+            .map_err(|e| CliError::input("--", e))?,
         duration: a.duration.or(base.until),
         tolerance: a.tolerance,
         metric: None,
@@ -182,22 +181,98 @@ fn sweep(a: RunArgs) -> Result<(), CliError> {
             .iter()
             .map(|t| TieDef::parse(t))
             .collect::<Result<_, _>>()
-            .map_err(|e| CliError(format!("--tie {e}")))?,
+            .map_err(|e| CliError::input("--tie ", e))?,
     };
-    let sweep = Sweep::new(&def).map_err(|e| CliError(format!("sweep: {e}")))?;
+    let sweep = Sweep::new(&def).map_err(|e| CliError::input("sweep: ", e))?;
+    Ok((sweep, metric))
+}
+
+fn sweep(a: RunArgs) -> Result<(), CliError> {
+    let t0 = Instant::now();
+    let out = a
+        .out
+        .clone()
+        .ok_or(CliError::Usage("--out DIR is required"))?;
+    let (sweep, metric) = definition(&a)?;
     let shard = shard_of(a.shard.as_deref(), a.shards, |k| std::env::var(k).ok())?;
     let runs: Vec<usize> = match shard {
-        Some((i, n)) => sweep.shard(i, n).map_err(|e| CliError(format!("--{e}")))?,
+        Some((i, n)) => sweep.shard(i, n).map_err(|e| CliError::input("--", e))?,
         None => (0..sweep.runs()).collect(),
     };
-    let jobs = match a.jobs {
-        Some(0) => return Err(CliError("--jobs: N = 0: give at least one thread".into())),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    let jobs = super::jobs(a.jobs)?;
+    let complete = shard.is_none().then_some(&metric);
+    let need = runs.len() as u64 * ROW_BYTES
+        + complete.map_or(0, |_| sweep.cells() as u64 * CELL_BYTES)
+        + FIXED_BYTES;
+    check_space(&out, need, format!("{} rows of results.jsonl", runs.len()))?;
+    if a.resume {
+        if let Some(done) = already_done(&out, &sweep, shard, &runs, complete)? {
+            return report(&sweep, shard, jobs, &out, done, runs.len(), t0);
+        }
+    } else if output::staging_path(&out).is_dir() {
+        super::notice(&format!(
+            "discarding the interrupted sweep in {} (continue one with --resume)",
+            output::staging_path(&out).display()
+        ));
+    }
+    let (mut staged, found) = if a.resume {
+        Staged::resume(&out, "sweep", SWEEP_FILES)?
+    } else {
+        (Staged::begin(&out, "sweep", SWEEP_FILES)?, false)
     };
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError(format!("cannot create {}: {e}", out.display())))?;
+    let dir = staged.dir().to_path_buf();
+    if found && dir.join("sweep.json").exists() {
+        let info = read_info(&dir)?;
+        let theirs = (!info.whole).then_some((info.shard.0 as usize, info.shard.1 as usize));
+        if info.sweep.fingerprint() != sweep.fingerprint() || theirs != shard {
+            return Err(CliError::shard(
+                dir.join("sweep.json"),
+                None,
+                ShardProblem::OtherSweep {
+                    found: format!("{}, shard {theirs:?}", info.sweep.fingerprint()),
+                    expected: format!("{}, shard {shard:?}", sweep.fingerprint()),
+                },
+            ));
+        }
+    } else {
+        sweep_files::write_info(&dir, &sweep, shard)?;
+    }
+    let results = dir.join("results.jsonl");
+    let mut journal = Journal::open(&results, |n, line| {
+        let row = parse_row(&sweep, &results, n, line)?;
+        match runs.get(n - 1) {
+            Some(&r) if r == row.run => Ok(()),
+            expected => Err(order_error(&results, n, row.run, expected, shard)),
+        }
+    })?;
+    let done = journal.lines();
+    staged.keep_on_failure();
+    run_rows(&sweep, &runs[done..], jobs, &mut journal).map_err(|e| CliError::Interrupted {
+        source: Box::new(e),
+        dir: out.clone(),
+    })?;
+    journal.finish()?;
+    let (counts, derived) = sweep_files::derive(&dir, &sweep, &runs, complete)?;
+    staged.commit()?;
+    let mut files: Vec<&str> = vec!["results.jsonl", "sweep.json"];
+    files.extend(derived);
+    let mut v = summary(&sweep, shard, jobs, &out, &counts, t0);
+    v["files"] = files
+        .iter()
+        .map(|f| out.join(f).display().to_string())
+        .collect::<Vec<_>>()
+        .into();
+    v["resumed_runs"] = done.into();
+    output::print_json(&v)
+}
 
+/// The runs walked on `jobs` threads, their rows appended to the journal in run order.
+fn run_rows(
+    sweep: &Sweep,
+    runs: &[usize],
+    jobs: usize,
+    journal: &mut Journal,
+) -> Result<(), CliError> {
     let progress = std::io::stderr().is_terminal().then(|| {
         let pb = indicatif::ProgressBar::new(runs.len() as u64);
         pb.set_style(
@@ -208,372 +283,128 @@ fn sweep(a: RunArgs) -> Result<(), CliError> {
         );
         pb
     });
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| CliError(format!("cannot start {jobs} threads: {e}")))?;
-    // Collected in run order, whatever thread ran what.
-    let lines: Vec<String> = pool.install(|| {
-        runs.par_iter()
-            .map(|&r| {
-                let line = row_line(&sweep.run(r));
-                if let Some(pb) = &progress {
-                    pb.inc(1);
-                }
-                line
-            })
-            .collect()
-    });
+    let result = ordered::run_ordered(
+        runs,
+        jobs,
+        |r| sweep.run(r),
+        |_, row| {
+            // Each row to the file system as it comes (one write per run, which takes
+            // milliseconds at least): a kill loses no finished run.
+            journal.append(&row_line(&row)?)?;
+            journal.flush()?;
+            if let Some(pb) = &progress {
+                pb.inc(1);
+            }
+            Ok(())
+        },
+    );
     if let Some(pb) = progress {
         pb.finish_and_clear();
     }
-    let rows = parse_rows(&lines, Path::new("results.jsonl"))?;
-    let mut files = vec![write_results(&out, &lines)?];
-    files.push(write_info(&out, &sweep, shard)?);
-    if shard.is_none() {
-        files.extend(write_complete(&out, &sweep, rows.iter().cloned(), metric)?);
-    } else {
-        // A shard directory holds rows only; a complete sweep's files from an earlier run
-        // there would not describe them.
-        for f in ["cells.csv", "map.png"] {
-            let _ = std::fs::remove_file(out.join(f));
-        }
+    result
+}
+
+fn order_error(
+    path: &Path,
+    n: usize,
+    found: usize,
+    expected: Option<&usize>,
+    shard: Option<(usize, usize)>,
+) -> CliError {
+    let (index, count) = shard.unwrap_or((0, 1));
+    let problem = match expected {
+        Some(&expected) => ShardProblem::Order {
+            found,
+            expected,
+            index,
+            count,
+        },
+        None => ShardProblem::Extra {
+            found,
+            index,
+            count,
+        },
+    };
+    CliError::shard(path, Some(n), problem)
+}
+
+/// With `--resume` and no interrupted sweep: `--out` already holding this sweep, complete,
+/// gives its counts (nothing is run or written).
+fn already_done(
+    out: &Path,
+    sweep: &Sweep,
+    shard: Option<(usize, usize)>,
+    runs: &[usize],
+    complete: Option<&Metric>,
+) -> Result<Option<sweep_files::Counts>, CliError> {
+    if output::staging_path(out).is_dir() || !out.join("sweep.json").is_file() {
+        return Ok(None);
     }
-    let valid = rows.iter().filter(|r| r.outcome.valid).count();
-    let successes = rows.iter().filter(|r| r.outcome.success).count();
-    let summary = serde_json::json!({
+    let Ok(info) = read_info(out) else {
+        return Ok(None);
+    };
+    let theirs = (!info.whole).then_some((info.shard.0 as usize, info.shard.1 as usize));
+    if info.sweep.fingerprint() != sweep.fingerprint() || theirs != shard {
+        return Ok(None);
+    }
+    if complete.is_some() && !SWEEP_FILES.iter().all(|f| out.join(f).is_file()) {
+        return Ok(None);
+    }
+    let (counts, _) = sweep_files::derive(out, sweep, runs, None)?;
+    Ok((counts.rows == runs.len()).then_some(counts))
+}
+
+/// The report of a sweep already complete in `out`.
+fn report(
+    sweep: &Sweep,
+    shard: Option<(usize, usize)>,
+    jobs: usize,
+    out: &Path,
+    counts: sweep_files::Counts,
+    runs: usize,
+    t0: Instant,
+) -> Result<(), CliError> {
+    super::notice(&format!(
+        "nothing to resume: {} holds this sweep's {runs} runs",
+        out.display()
+    ));
+    let mut v = summary(sweep, shard, jobs, out, &counts, t0);
+    let names: &[&str] = if shard.is_some() {
+        &SWEEP_FILES[..2]
+    } else {
+        SWEEP_FILES
+    };
+    v["files"] = names
+        .iter()
+        .map(|f| out.join(f).display().to_string())
+        .collect::<Vec<_>>()
+        .into();
+    v["resumed_runs"] = runs.into();
+    output::print_json(&v)
+}
+
+/// The report's numbers (files added by the caller).
+fn summary(
+    sweep: &Sweep,
+    shard: Option<(usize, usize)>,
+    jobs: usize,
+    out: &Path,
+    c: &sweep_files::Counts,
+    t0: Instant,
+) -> serde_json::Value {
+    serde_json::json!({
         "runs": sweep.runs(),
-        "runs_written": rows.len(),
+        "runs_written": c.rows,
         "cells": sweep.cells(),
-        "valid": valid,
-        "successes": successes,
-        "success_fraction": (valid > 0).then(|| successes as f64 / valid as f64),
+        "valid": c.valid,
+        "successes": c.successes,
+        "success_fraction": (c.valid > 0).then(|| c.successes as f64 / c.valid as f64),
         "wall_s": t0.elapsed().as_secs_f64(),
         "jobs": jobs,
         "shard": shard.map(|(i, n)| format!("{i}/{n}")),
         "fingerprint": sweep.fingerprint(),
         "out": out.display().to_string(),
-        "files": files,
-    });
-    println!("{summary}");
-    Ok(())
-}
-
-/// A row as `results.jsonl` holds it (one line, no trailing newline).
-fn row_line(r: &RunRow) -> String {
-    serde_json::to_string(r).expect("a row serialises")
-}
-
-fn parse_rows(lines: &[String], from: &Path) -> Result<Vec<RunRow>, CliError> {
-    lines
-        .iter()
-        .enumerate()
-        .map(|(i, l)| {
-            serde_json::from_str::<RunRow>(l).map_err(|e| {
-                CliError(format!(
-                    "{} line {}: not a sweep row: {e}",
-                    from.display(),
-                    i + 1
-                ))
-            })
-        })
-        .collect()
-}
-
-/// Writes `name` in `dir` through a temporary file and a rename.
-fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<String, CliError> {
-    let path = dir.join(name);
-    let tmp = dir.join(format!(".{name}.tmp"));
-    std::fs::write(&tmp, bytes)
-        .and_then(|_| std::fs::rename(&tmp, &path))
-        .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
-    Ok(path.display().to_string())
-}
-
-fn write_results(dir: &Path, lines: &[String]) -> Result<String, CliError> {
-    let mut text = String::with_capacity(lines.iter().map(|l| l.len() + 1).sum());
-    for l in lines {
-        text.push_str(l);
-        text.push('\n');
-    }
-    write_atomic(dir, "results.jsonl", text.as_bytes())
-}
-
-fn write_info(
-    dir: &Path,
-    sweep: &Sweep,
-    shard: Option<(usize, usize)>,
-) -> Result<String, CliError> {
-    let mut v = serde_json::to_value(sweep.info())?;
-    if let Some(o) = v.as_object_mut() {
-        o.insert(
-            "shard".into(),
-            match shard {
-                Some((i, n)) => serde_json::json!({ "index": i, "count": n }),
-                None => serde_json::Value::Null,
-            },
-        );
-    }
-    write_atomic(
-        dir,
-        "sweep.json",
-        (serde_json::to_string_pretty(&v)? + "\n").as_bytes(),
-    )
-}
-
-/// `cells.csv` and `map.png` of a complete sweep, from its rows.
-fn write_complete(
-    dir: &Path,
-    sweep: &Sweep,
-    rows: impl Iterator<Item = RunRow>,
-    metric: &Metric,
-) -> Result<Vec<String>, CliError> {
-    let mut cells = Cells::new(sweep);
-    for r in rows {
-        cells.add(sweep, r);
-    }
-    let csv = write_atomic(dir, "cells.csv", cells_csv(sweep, &cells).as_bytes())?;
-    let png_path = dir.join("map.png");
-    let tmp = dir.join(".map.png.tmp.png");
-    sweep_map::write(&tmp, sweep, &cells, metric).map_err(CliError)?;
-    std::fs::rename(&tmp, &png_path)
-        .map_err(|e| CliError(format!("cannot write {}: {e}", png_path.display())))?;
-    Ok(vec![csv, png_path.display().to_string()])
-}
-
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| format!("{x}")).unwrap_or_default()
-}
-
-/// One row per cell: its axis values, counts, success rate and the metrics' aggregates.
-pub fn cells_csv(sweep: &Sweep, cells: &Cells) -> String {
-    let mut s = String::from("cell");
-    for a in sweep.axes() {
-        let _ = write!(s, ",{}", a.param.key);
-    }
-    s.push_str(",runs,valid,successes,success_rate,falls");
-    for k in FALL_KINDS {
-        let _ = write!(s, ",falls_{k}");
-    }
-    s.push_str(",msm_error_mean_mps,msm_error_max_mps,fy_max_n,torso_max_rad,rebounds_mean,distance_mean_m,time_to_fall_mean_s,slip_mean_s,trace_hash,link,error\n");
-    for c in 0..sweep.cells() {
-        let idx = sweep.cell_index(c);
-        let _ = write!(s, "{c}");
-        for (a, i) in sweep.axes().iter().zip(&idx) {
-            let _ = write!(s, ",{}", a.label(*i));
-        }
-        match cells.stats(c) {
-            Some(st) => write_stats(&mut s, st),
-            None => s.push_str(&",".repeat(5 + FALL_KINDS.len() + 11)),
-        }
-        s.push('\n');
-    }
-    s
-}
-
-fn write_stats(s: &mut String, st: &CellStats) {
-    let _ = write!(
-        s,
-        ",{},{},{},{},{}",
-        st.runs,
-        st.valid,
-        st.successes,
-        opt(st.success_rate),
-        st.falls
-    );
-    for n in st.falls_by_kind {
-        let _ = write!(s, ",{n}");
-    }
-    let _ = write!(
-        s,
-        ",{},{},{},{},{},{},{},{},{},{},{}",
-        opt(st.msm_error_mean),
-        opt(st.msm_error_max),
-        opt(st.fy_max),
-        opt(st.torso_max),
-        opt(st.rebounds_mean),
-        opt(st.distance_mean),
-        opt(st.time_to_fall_mean),
-        opt(st.slip_mean),
-        st.trace_hash.clone().unwrap_or_default(),
-        st.link,
-        csv_text(st.error.as_deref().unwrap_or(""))
-    );
-}
-
-/// A CSV field: quoted when it holds a comma or a quote.
-fn csv_text(t: &str) -> String {
-    if t.contains([',', '"', '\n']) {
-        format!("\"{}\"", t.replace('"', "\"\"").replace('\n', " "))
-    } else {
-        t.to_string()
-    }
-}
-
-/// What a shard directory's `sweep.json` says.
-struct ShardDir {
-    dir: PathBuf,
-    fingerprint: String,
-    definition: SweepDef,
-    shard: Option<(usize, usize)>,
-}
-
-fn read_shard_dir(dir: &Path) -> Result<ShardDir, CliError> {
-    let p = dir.join("sweep.json");
-    let text = std::fs::read_to_string(&p).map_err(|e| {
-        CliError(format!(
-            "{}: cannot read ({e}); is it a sweep's output directory?",
-            p.display()
-        ))
-    })?;
-    let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| CliError(format!("{}: not JSON: {e}", p.display())))?;
-    let bad = |what: &str| CliError(format!("{}: no valid {what}", p.display()));
-    let fingerprint = v["fingerprint"]
-        .as_str()
-        .ok_or_else(|| bad("fingerprint"))?
-        .to_string();
-    let definition: SweepDef = serde_json::from_value(v["definition"].clone())
-        .map_err(|e| CliError(format!("{}: definition: {e}", p.display())))?;
-    let shard = match &v["shard"] {
-        serde_json::Value::Null => None,
-        s => Some((
-            s["index"].as_u64().ok_or_else(|| bad("shard.index"))? as usize,
-            s["count"].as_u64().ok_or_else(|| bad("shard.count"))? as usize,
-        )),
-    };
-    Ok(ShardDir {
-        dir: dir.to_path_buf(),
-        fingerprint,
-        definition,
-        shard,
     })
-}
-
-fn merge(a: MergeArgs) -> Result<(), CliError> {
-    let t0 = Instant::now();
-    let metric = Metric::by_name(&a.metric).map_err(|e| CliError(format!("--metric: {e}")))?;
-    let shards = a
-        .dirs
-        .iter()
-        .map(|d| read_shard_dir(d))
-        .collect::<Result<Vec<_>, _>>()?;
-    let first = &shards[0];
-    for s in &shards[1..] {
-        if s.fingerprint != first.fingerprint {
-            return Err(CliError(format!(
-                "{} is from another sweep (fingerprint {}, {} has {})",
-                s.dir.display(),
-                s.fingerprint,
-                first.dir.display(),
-                first.fingerprint
-            )));
-        }
-    }
-    let sweep = Sweep::new(&first.definition)
-        .map_err(|e| CliError(format!("{}: sweep.json: {e}", first.dir.display())))?;
-    if sweep.fingerprint() != first.fingerprint {
-        return Err(CliError(format!(
-            "{}: sweep.json's definition gives fingerprint {}, not the {} it records (written by another version of biped?)",
-            first.dir.display(),
-            sweep.fingerprint(),
-            first.fingerprint
-        )));
-    }
-    let count = first.shard.map_or(1, |s| s.1);
-    let mut seen = vec![None::<&Path>; count];
-    for s in &shards {
-        let (i, n) = s.shard.unwrap_or((0, 1));
-        if n != count {
-            return Err(CliError(format!(
-                "{} is shard {i} of {n}, {} one of {count}: shards of one split only",
-                s.dir.display(),
-                first.dir.display()
-            )));
-        }
-        if let Some(other) = seen[i] {
-            return Err(CliError(format!(
-                "shard {i}/{count} given twice ({} and {})",
-                other.display(),
-                s.dir.display()
-            )));
-        }
-        seen[i] = Some(&s.dir);
-    }
-    let missing: Vec<String> = (0..count)
-        .filter(|i| seen[*i].is_none())
-        .map(|i| i.to_string())
-        .collect();
-    if !missing.is_empty() {
-        return Err(CliError(format!(
-            "missing shard(s) {} of {count}",
-            missing.join(", ")
-        )));
-    }
-    let mut lines: Vec<Option<(String, RunRow)>> = vec![None; sweep.runs()];
-    for s in &shards {
-        let path = s.dir.join("results.jsonl");
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| CliError(format!("{}: cannot read ({e})", path.display())))?;
-        let (i, n) = s.shard.unwrap_or((0, 1));
-        let expected = sweep.shard(i, n).map_err(|e| CliError(e.to_string()))?;
-        let mut got = 0;
-        for (k, l) in text.lines().enumerate() {
-            let row: RunRow = serde_json::from_str(l).map_err(|e| {
-                CliError(format!(
-                    "{} line {}: not a sweep row: {e}",
-                    path.display(),
-                    k + 1
-                ))
-            })?;
-            let r = row.run;
-            if r >= sweep.runs() || r % n != i {
-                return Err(CliError(format!(
-                    "{} line {}: run {r} does not belong to shard {i}/{n}",
-                    path.display(),
-                    k + 1
-                )));
-            }
-            if lines[r].is_some() {
-                return Err(CliError(format!(
-                    "{}: run {r} appears twice",
-                    path.display()
-                )));
-            }
-            lines[r] = Some((l.to_string(), row));
-            got += 1;
-        }
-        if got != expected.len() {
-            return Err(CliError(format!(
-                "{}: {got} rows, shard {i}/{n} has {} runs (an unfinished shard?)",
-                path.display(),
-                expected.len()
-            )));
-        }
-    }
-    let (texts, rows): (Vec<String>, Vec<RunRow>) = lines.into_iter().flatten().unzip();
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
-    let mut files = vec![write_results(&a.out, &texts)?];
-    files.push(write_info(&a.out, &sweep, None)?);
-    let valid = rows.iter().filter(|r| r.outcome.valid).count();
-    let successes = rows.iter().filter(|r| r.outcome.success).count();
-    files.extend(write_complete(&a.out, &sweep, rows.into_iter(), metric)?);
-    let summary = serde_json::json!({
-        "runs": sweep.runs(),
-        "runs_written": texts.len(),
-        "cells": sweep.cells(),
-        "valid": valid,
-        "successes": successes,
-        "success_fraction": (valid > 0).then(|| successes as f64 / valid as f64),
-        "wall_s": t0.elapsed().as_secs_f64(),
-        "shards": count,
-        "fingerprint": sweep.fingerprint(),
-        "out": a.out.display().to_string(),
-        "files": files,
-    });
-    println!("{summary}");
-    Ok(())
 }
 
 #[cfg(test)]

@@ -170,7 +170,7 @@ pub fn prepare(p: &Preset, opts: &PushOptions) -> Result<Prepared, Error> {
     while run.walker().metrics.touchdowns as usize <= k && run.time() < limit {
         if run.advance().is_none() {
             let reason = match &run.walker().status {
-                crate::walk::Status::Fallen { reason, .. } => reason.clone(),
+                crate::walk::Status::Fallen { reason, .. } => reason.to_string(),
                 crate::walk::Status::Walking => String::new(),
             };
             return Err(err(

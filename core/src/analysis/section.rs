@@ -350,7 +350,7 @@ pub fn crossings(w: &mut Walker, n: usize, max_time: f64) -> (Vec<Crossing>, Opt
         // A period holds at most one crossing: the next one is a step away.
     }
     let fall = match &w.status {
-        crate::walk::Status::Fallen { reason, .. } => Some(reason.clone()),
+        crate::walk::Status::Fallen { reason, .. } => Some(reason.to_string()),
         crate::walk::Status::Walking => None,
     };
     (out, fall)

@@ -1,20 +1,100 @@
-//! Per-cell aggregates of a sweep's rows, the metrics a map is coloured by, and the colour ramp
-//! both front ends draw with.
+//! Per-cell aggregates of a sweep's rows, the metrics a map is coloured by, the colour ramp
+//! both front ends draw with, and the success boundary both draw around the cells that mostly
+//! succeed.
 //!
 //! A cell's numbers are computed once all its runs are in, summing in run order, so they do
 //! not depend on the order rows arrive in (threads, shards, Web Workers).
 
 use super::{RunRow, Sweep};
+use crate::walk::FallKind;
+use thiserror::Error;
 
-/// The kinds of fall a row's `fall_kind` takes, in the order `cells.csv` counts them.
-pub const FALL_KINDS: &[&str] = &[
-    "hip_low",
-    "torso",
-    "stopped",
-    "ground_contact",
-    "diverged",
-    "other",
-];
+/// The kinds of fall a row's `fall_kind` takes, in the order `cells.csv` counts them (the names
+/// of [`FallKind::ALL`]).
+pub const FALL_KINDS: &[&str] = &fall_kind_names();
+
+const fn fall_kind_names() -> [&'static str; FallKind::ALL.len()] {
+    let mut names = [""; FallKind::ALL.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = FallKind::ALL[i].name();
+        i += 1;
+    }
+    names
+}
+
+/// Success rate at and above which a cell lies inside a map's success boundary.
+pub const BOUNDARY_RATE: f64 = 0.5;
+
+/// Is a cell with this success rate inside the success boundary? (No valid run: outside.)
+pub fn inside_boundary(success_rate: Option<f64>) -> bool {
+    success_rate.is_some_and(|r| r >= BOUNDARY_RATE)
+}
+
+/// A side of a grid cell; the grid's first index runs across (left to right), its second up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// Towards a smaller first index.
+    Left,
+    /// Towards a larger first index.
+    Right,
+    /// Towards a smaller second index.
+    Bottom,
+    /// Towards a larger second index.
+    Top,
+}
+
+/// One edge of a success boundary: a side of cell `(i, j)`, which is inside, whose neighbour
+/// there is outside (or beyond the grid's border).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    /// The cell's first index.
+    pub i: usize,
+    /// The cell's second index.
+    pub j: usize,
+    /// Which side.
+    pub side: Side,
+}
+
+impl Edge {
+    /// The edge as a segment between two grid corners `(x, y)`, x in `0..=nx`, y in `0..=ny`
+    /// (corner `(i, j)` is the lower left of cell `(i, j)`): what a painter maps to pixels.
+    pub fn corners(&self) -> [(usize, usize); 2] {
+        let (i, j) = (self.i, self.j);
+        match self.side {
+            Side::Left => [(i, j), (i, j + 1)],
+            Side::Right => [(i + 1, j), (i + 1, j + 1)],
+            Side::Bottom => [(i, j), (i + 1, j)],
+            Side::Top => [(i, j + 1), (i + 1, j + 1)],
+        }
+    }
+}
+
+/// The success boundary of an `nx` × `ny` grid: every side of an inside cell that borders an
+/// outside cell or the grid's border. `inside(i, j)` says whether cell `(i, j)` is inside
+/// (usually [`inside_boundary`] of its success rate).
+pub fn boundary_edges(nx: usize, ny: usize, inside: impl Fn(usize, usize) -> bool) -> Vec<Edge> {
+    let mut edges = Vec::new();
+    for i in 0..nx {
+        for j in 0..ny {
+            if !inside(i, j) {
+                continue;
+            }
+            let open = [
+                (Side::Right, i + 1 == nx || !inside(i + 1, j)),
+                (Side::Left, i == 0 || !inside(i - 1, j)),
+                (Side::Top, j + 1 == ny || !inside(i, j + 1)),
+                (Side::Bottom, j == 0 || !inside(i, j - 1)),
+            ];
+            edges.extend(
+                open.iter()
+                    .filter(|(_, o)| *o)
+                    .map(|&(side, _)| Edge { i, j, side }),
+            );
+        }
+    }
+    edges
+}
 
 /// One cell's aggregate over its runs (seeds).
 #[derive(Clone, Debug, PartialEq)]
@@ -30,7 +110,7 @@ pub struct CellStats {
     /// Runs that fell.
     pub falls: usize,
     /// Falls by kind, in [`FALL_KINDS`] order.
-    pub falls_by_kind: [usize; 6],
+    pub falls_by_kind: [usize; FallKind::ALL.len()],
     /// Successes over valid runs (None: no valid run).
     pub success_rate: Option<f64>,
     /// Mean |MSM speed error| over the runs with a settled MSM, m/s.
@@ -68,7 +148,7 @@ fn max(v: &[f64]) -> Option<f64> {
 impl CellStats {
     /// The aggregate of one cell's rows, in run order.
     pub fn of(cell: usize, rows: &[&RunRow]) -> Self {
-        let mut falls_by_kind = [0; 6];
+        let mut falls_by_kind = [0; FallKind::ALL.len()];
         let mut errs = Vec::new();
         let (mut fy, mut torso, mut reb, mut dist, mut walked, mut slip) =
             (vec![], vec![], vec![], vec![], vec![], vec![]);
@@ -81,9 +161,8 @@ impl CellStats {
             successes += r.outcome.success as usize;
             if s.fell {
                 falls += 1;
-                let k = r.outcome.fall_kind.as_deref().unwrap_or("other");
-                let i = FALL_KINDS.iter().position(|f| *f == k).unwrap_or(5);
-                falls_by_kind[i] += 1;
+                let k = r.outcome.fall_kind.unwrap_or(FallKind::Other);
+                falls_by_kind[k.index()] += 1;
             }
             if let Some(e) = r.outcome.msm_error_mps {
                 errs.push(e.abs());
@@ -117,6 +196,46 @@ impl CellStats {
                 .find_map(|r| r.summary.as_ref().map(|s| s.trace_hash.clone())),
             error: rows.iter().find_map(|r| r.outcome.error.clone()),
         }
+    }
+}
+
+impl CellStats {
+    /// Is the cell inside the success boundary?
+    pub fn inside_boundary(&self) -> bool {
+        inside_boundary(self.success_rate)
+    }
+}
+
+/// Rows that arrive in run order, aggregated cell by cell: the streaming twin of [`Cells`] for
+/// a writer that sees the rows in order (the CLI's sweep and merge), holding one cell's rows at
+/// a time however large the sweep.
+#[derive(Clone, Debug, Default)]
+pub struct CellStream {
+    rows: Vec<RunRow>,
+}
+
+impl CellStream {
+    /// Nothing in yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds the next row (rows must come in run order, as [`Sweep::check_row`]ed rows of one
+    /// sweep); returns the cell's aggregate when this was its last run.
+    pub fn push(&mut self, sweep: &Sweep, row: RunRow) -> Option<CellStats> {
+        let c = sweep.cell_of(row.run);
+        if self.rows.first().is_some_and(|r| r.cell != c) {
+            // Rows out of order: start the cell afresh rather than mix two cells.
+            self.rows.clear();
+        }
+        self.rows.push(row);
+        if self.rows.len() < sweep.cell_runs(c).len() {
+            return None;
+        }
+        let rows: Vec<&RunRow> = self.rows.iter().collect();
+        let stats = CellStats::of(c, &rows);
+        self.rows.clear();
+        Some(stats)
     }
 }
 
@@ -210,19 +329,19 @@ impl Metric {
         (self.get)(c)
     }
 
-    /// Looks a metric up by name, or lists the names.
-    pub fn by_name(name: &str) -> Result<&'static Metric, String> {
-        METRICS.iter().find(|m| m.name == name).ok_or_else(|| {
-            format!(
-                "unknown metric '{}' (allowed: {})",
-                super::short(name),
-                METRICS
+    /// Looks a metric up by name; the error lists the names.
+    pub fn by_name(name: &str) -> Result<&'static Metric, UnknownMetric> {
+        METRICS
+            .iter()
+            .find(|m| m.name == name)
+            .ok_or_else(|| UnknownMetric {
+                name: super::spec::short(name),
+                allowed: METRICS
                     .iter()
                     .map(|m| m.name)
                     .collect::<Vec<_>>()
-                    .join(", ")
-            )
-        })
+                    .join(", "),
+            })
     }
 
     /// Where `v` falls on the colour ramp, 0 (bad) … 1 (good), over the range `lo..hi`.
@@ -238,20 +357,34 @@ impl Metric {
 
     /// The colour range over the complete cells: the fixed range, else the values' extent.
     pub fn extent<'a>(&self, cells: impl Iterator<Item = &'a CellStats>) -> (f64, f64) {
+        self.extent_of(cells.filter_map(|c| self.value(c)))
+    }
+
+    /// The colour range over these values of the metric: the fixed range, else their extent
+    /// (0..1 when there are none).
+    pub fn extent_of(&self, values: impl Iterator<Item = f64>) -> (f64, f64) {
         if let Some(r) = self.range {
             return r;
         }
-        let (lo, hi) = cells
-            .filter_map(|c| self.value(c))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
         if lo.is_finite() {
             (lo, hi)
         } else {
             (0.0, 1.0)
         }
     }
+}
+
+/// A metric name that is not one of [`METRICS`].
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[error("unknown metric '{name}' (allowed: {allowed})")]
+pub struct UnknownMetric {
+    /// What was given (shortened to one readable line).
+    pub name: String,
+    /// The metric names, comma-separated.
+    pub allowed: String,
 }
 
 /// Every metric, success rate first (the default).
@@ -356,12 +489,57 @@ mod tests {
     }
 
     #[test]
+    fn the_boundary_encloses_the_cells_that_mostly_succeed() {
+        // A 3 × 3 grid; inside: the centre and its right neighbour (an L's foot would add more).
+        let inside = |i: usize, j: usize| (i, j) == (1, 1) || (i, j) == (2, 1);
+        let mut e = boundary_edges(3, 3, inside);
+        e.sort_by_key(|e| (e.i, e.j, e.side as u8));
+        let sides: Vec<(usize, usize, Side)> = e.iter().map(|e| (e.i, e.j, e.side)).collect();
+        assert_eq!(
+            sides,
+            vec![
+                (1, 1, Side::Left),
+                (1, 1, Side::Bottom),
+                (1, 1, Side::Top),
+                // (2, 1) touches the right border: that side counts.
+                (2, 1, Side::Right),
+                (2, 1, Side::Bottom),
+                (2, 1, Side::Top),
+            ]
+        );
+        // The segments close a loop: every corner is met by exactly two edges.
+        let mut corners: Vec<(usize, usize)> = e.iter().flat_map(|e| e.corners()).collect();
+        corners.sort();
+        for c in corners.chunks(2) {
+            assert_eq!(c[0], c[1], "{corners:?}");
+        }
+        assert_eq!(boundary_edges(2, 2, |_, _| false), vec![]);
+        assert_eq!(boundary_edges(2, 2, |_, _| true).len(), 8);
+        assert!(inside_boundary(Some(0.5)) && !inside_boundary(Some(0.49)));
+        assert!(!inside_boundary(None));
+        assert_eq!(
+            FALL_KINDS,
+            [
+                "hip_low",
+                "torso",
+                "stopped",
+                "ground_contact",
+                "diverged",
+                "other"
+            ]
+        );
+    }
+
+    #[test]
     fn metric_names_are_unique_and_found() {
         for (i, m) in METRICS.iter().enumerate() {
             assert!(METRICS[i + 1..].iter().all(|n| n.name != m.name));
             assert_eq!(Metric::by_name(m.name).unwrap().name, m.name);
         }
-        assert!(Metric::by_name("zz").unwrap_err().contains("success"));
+        assert!(Metric::by_name("zz")
+            .unwrap_err()
+            .to_string()
+            .contains("success"));
         let m = Metric::by_name("peak_fy").unwrap();
         assert_eq!(m.position(4000.0, 3000.0, 5000.0), 0.5);
         assert_eq!(m.position(3000.0, 3000.0, 5000.0), 1.0);

@@ -24,90 +24,108 @@ mod compress;
 mod serve;
 mod toolchain;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
-const USAGE: &str = "\
-usage:
-  web-build build [--release] [--out DIR] [--node-out DIR] [--no-opt] [--keep-names]
-      Builds the site into DIR (default dist/ in the repository): index.html, web/, pkg/
-      (wasm-bindgen --target web glue and the wasm-opt'ed .wasm), and F.br / F.gz beside every
-      compressible file F. The --target nodejs glue of the same module goes to --node-out
-      (default: <target dir>/wasm/web-node).
-      --release   optimised build (cargo --release, then wasm-opt -O2)
-      --no-opt    skip wasm-opt;  --keep-names  keep the name section (readable stacks)
-  web-build check-size [--dir DIR] [--budget FILE]
-      Fails (exit 1, one line naming file, size and limit) when a file of DIR (default dist/) is
-      bigger than its limit in FILE (default tools/web-build/budget.toml).
-  web-build clippy [-- ARGS]
-      cargo clippy -p biped --lib for wasm32 with the build's toolchain, -D warnings, and the
-      wasm-only lints of scripts/clippy_wasm/clippy.toml; ARGS go to clippy as well.
-  web-build serve [--dir DIR] [--port N] [--host ADDR]
-      Serves DIR (default dist/) on http://ADDR:N/ (default 127.0.0.1:8080, or $PORT;
-      port 0 picks a free one), with the precompressed files where the browser accepts them.
-      The URL is printed on stdout.
-";
+/// Builds the browser bundle of the tuner, checks its size budget, lints it for wasm32 and
+/// serves it.
+#[derive(Parser, Debug)]
+#[command(name = "web-build", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand, Debug)]
+enum Cmd {
+    /// Builds the site into DIR: index.html, web/, pkg/ (wasm-bindgen --target web glue and the
+    /// wasm-opt'ed .wasm), and F.br / F.gz beside every compressible file F.
+    Build {
+        /// Optimised build (cargo --release, then wasm-opt -O2).
+        #[arg(long)]
+        release: bool,
+        /// Where the site goes (default: dist/ in the repository).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Where the --target nodejs glue of the same module goes (default:
+        /// <target dir>/wasm/web-node).
+        #[arg(long, value_name = "DIR")]
+        node_out: Option<PathBuf>,
+        /// Skip wasm-opt.
+        #[arg(long, conflicts_with = "opt")]
+        no_opt: bool,
+        /// Run wasm-opt even for a debug build.
+        #[arg(long, hide = true)]
+        opt: bool,
+        /// Keep the name section (readable stacks).
+        #[arg(long)]
+        keep_names: bool,
+    },
+    /// Fails (exit 1, one line naming file, size and limit) when a file of DIR is bigger than its
+    /// limit in the budget file.
+    CheckSize {
+        /// The built site (default: dist/).
+        #[arg(long, value_name = "DIR")]
+        dir: Option<PathBuf>,
+        /// The limits (default: tools/web-build/budget.toml).
+        #[arg(long, value_name = "FILE")]
+        budget: Option<PathBuf>,
+    },
+    /// cargo clippy -p biped --lib for wasm32 with the build's toolchain, -D warnings, and the
+    /// wasm-only lints of scripts/clippy_wasm/clippy.toml.
+    Clippy {
+        /// Further clippy arguments, after `--`.
+        #[arg(last = true, value_name = "ARGS")]
+        args: Vec<String>,
+    },
+    /// Serves DIR on http://HOST:PORT/ with the precompressed files where the browser accepts
+    /// them; the URL is printed on stdout.
+    Serve {
+        /// The site (default: dist/).
+        #[arg(long, value_name = "DIR")]
+        dir: Option<PathBuf>,
+        /// Port (default: $PORT, else 8080; 0 picks a free one).
+        #[arg(long)]
+        port: Option<u16>,
+        /// Address to listen on (0.0.0.0: every interface).
+        #[arg(long, default_value = "127.0.0.1")]
+        host: String,
+    },
+}
 
 fn main() {
-    if let Err(e) = run() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli.command) {
         eprintln!("web-build: error: {e:#}");
         std::process::exit(1);
     }
 }
 
-/// Pulls the value of `--flag VALUE` or `--flag=VALUE`.
-fn value(args: &[String], i: &mut usize, flag: &str) -> Result<Option<String>> {
-    let a = &args[*i];
-    if a == flag {
-        *i += 1;
-        let v = args
-            .get(*i)
-            .with_context(|| format!("{flag} needs a value"))?;
-        return Ok(Some(v.clone()));
-    }
-    if let Some(v) = a.strip_prefix(&format!("{flag}=")) {
-        return Ok(Some(v.to_string()));
-    }
-    Ok(None)
-}
-
-fn run() -> Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let Some(cmd) = args.first() else {
-        print!("{USAGE}");
-        bail!("no command given");
-    };
+fn run(cmd: Cmd) -> Result<()> {
     let root = build::repo_root()?;
-    match cmd.as_str() {
-        "build" => {
-            let mut o = build::Options {
-                release: false,
-                out: root.join("dist"),
-                node_out: None,
-                opt: None,
-                keep_names: false,
-            };
-            let mut i = 1;
-            while i < args.len() {
-                if let Some(v) = value(&args, &mut i, "--out")? {
-                    o.out = absolute(v);
-                } else if let Some(v) = value(&args, &mut i, "--node-out")? {
-                    o.node_out = Some(absolute(v));
+    let or_root =
+        |p: Option<PathBuf>, default: &str| p.map_or_else(|| root.join(default), absolute);
+    match cmd {
+        Cmd::Build {
+            release,
+            out,
+            node_out,
+            no_opt,
+            opt,
+            keep_names,
+        } => {
+            let o = build::Options {
+                release,
+                out: or_root(out, "dist"),
+                node_out: node_out.map(absolute),
+                opt: if no_opt {
+                    Some(false)
                 } else {
-                    match args[i].as_str() {
-                        "--release" => o.release = true,
-                        "--no-opt" => o.opt = Some(false),
-                        "--opt" => o.opt = Some(true),
-                        "--keep-names" => o.keep_names = true,
-                        "-h" | "--help" => {
-                            print!("{USAGE}");
-                            return Ok(());
-                        }
-                        other => bail!("unknown argument '{other}'\n{USAGE}"),
-                    }
-                }
-                i += 1;
-            }
+                    opt.then_some(true)
+                },
+                keep_names,
+            };
             build::build(&root, &o)?;
             if o.release {
                 // Informational here; `check-size` (scripts/test.sh) is the gate.
@@ -119,23 +137,9 @@ fn run() -> Result<()> {
             }
             Ok(())
         }
-        "check-size" => {
-            let mut dir = root.join("dist");
-            let mut file = root.join(budget::BUDGET_FILE);
-            let mut i = 1;
-            while i < args.len() {
-                if let Some(v) = value(&args, &mut i, "--dir")? {
-                    dir = absolute(v);
-                } else if let Some(v) = value(&args, &mut i, "--budget")? {
-                    file = absolute(v);
-                } else if matches!(args[i].as_str(), "-h" | "--help") {
-                    print!("{USAGE}");
-                    return Ok(());
-                } else {
-                    bail!("unknown argument '{}'\n{USAGE}", args[i]);
-                }
-                i += 1;
-            }
+        Cmd::CheckSize { dir, budget } => {
+            let dir = or_root(dir, "dist");
+            let file = or_root(budget, budget::BUDGET_FILE);
             let b = budget::load(&file)?;
             let name = file
                 .strip_prefix(&root)
@@ -144,60 +148,24 @@ fn run() -> Result<()> {
                 .to_string();
             budget::check_and_print(&dir, &b, &name)
         }
-        "clippy" => {
-            let extra: Vec<String> = match args.get(1).map(String::as_str) {
-                None => Vec::new(),
-                Some("--") => args[2..].to_vec(),
-                Some("-h" | "--help") => {
-                    print!("{USAGE}");
-                    return Ok(());
-                }
-                Some(other) => {
-                    bail!("unknown argument '{other}' (clippy's own go after --)\n{USAGE}")
-                }
-            };
-            clippy::clippy(&root, &extra)
-        }
-        "serve" => {
-            let mut dir = root.join("dist");
-            let mut port: u16 = match std::env::var("PORT") {
-                Ok(p) if !p.is_empty() => p
-                    .parse()
-                    .with_context(|| format!("PORT='{p}' is not a port number"))?,
-                _ => 8080,
-            };
-            let mut host = "127.0.0.1".to_string();
-            let mut i = 1;
-            while i < args.len() {
-                if let Some(v) = value(&args, &mut i, "--dir")? {
-                    dir = absolute(v);
-                } else if let Some(v) = value(&args, &mut i, "--port")? {
-                    port = v
+        Cmd::Clippy { args } => clippy::clippy(&root, &args),
+        Cmd::Serve { dir, port, host } => {
+            let port = match port {
+                Some(p) => p,
+                None => match std::env::var("PORT") {
+                    Ok(p) if !p.is_empty() => p
                         .parse()
-                        .with_context(|| format!("--port '{v}' is not a port number"))?;
-                } else if let Some(v) = value(&args, &mut i, "--host")? {
-                    host = v;
-                } else if matches!(args[i].as_str(), "-h" | "--help") {
-                    print!("{USAGE}");
-                    return Ok(());
-                } else {
-                    bail!("unknown argument '{}'\n{USAGE}", args[i]);
-                }
-                i += 1;
-            }
-            serve::serve(&dir, &host, port)
+                        .with_context(|| format!("PORT='{p}' is not a port number"))?,
+                    _ => 8080,
+                },
+            };
+            serve::serve(&or_root(dir, "dist"), &host, port)
         }
-        "-h" | "--help" | "help" => {
-            print!("{USAGE}");
-            Ok(())
-        }
-        other => bail!("unknown command '{other}'\n{USAGE}"),
     }
 }
 
 /// A path from the command line, relative to the working directory.
-fn absolute(p: String) -> PathBuf {
-    let p = PathBuf::from(p);
+fn absolute(p: PathBuf) -> PathBuf {
     if p.is_absolute() {
         p
     } else {

@@ -12,8 +12,17 @@
 //!
 //! On top of it, for this site: `Cache-Control: no-cache` on every file (a rebuilt site is picked
 //! up on reload, unchanged files revalidate with 304 against their ETag), `charset=utf-8` on text,
-//! `X-Content-Type-Options: nosniff`, a plain-text 404 (`no-store`), no dot-files, and failed
-//! requests logged on stderr.
+//! `X-Content-Type-Options: nosniff`, a plain-text 404 (`no-store`), no dot-files, a 404 for a
+//! name too long for any file system (rather than the 500 of the failed open), and failed
+//! requests logged on stderr with the path cut to [`LOGGED_PATH`] characters.
+//!
+//! Clients that hold connections without using them are shed ([`Limits`]): the connections are
+//! hyper's HTTP/1 with its header-read timer (it runs whenever a connection waits for a
+//! request's head, so it is the idle timeout of a kept-alive connection too), a timeout on
+//! answering a request (408), a cap on a connection's life, a cap on the request head's size,
+//! and at most [`Limits::max_connections`] connections at once (fewer where the process may
+//! open few files); more wait in the listen queue until one closes, so a flood of idle sockets
+//! delays a normal client by at most the header-read timeout instead of starving it.
 
 use anyhow::{bail, Context, Result};
 use axum::extract::Request;
@@ -22,13 +31,70 @@ use axum::http::{header, HeaderValue, StatusCode};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::Router;
+use hyper_util::rt::{TokioIo, TokioTimer};
+use hyper_util::service::TowerToHyperService;
 use std::io::Write;
 use std::net::SocketAddr;
 use std::path::Path;
+use std::sync::Arc;
+use std::time::Duration;
 use tower_http::services::ServeDir;
+use tower_http::timeout::TimeoutLayer;
+
+/// How long the server lets clients hold it.
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// Time a connection may take to send a request's head, and may stay idle between
+    /// requests.
+    pub header_read: Duration,
+    /// Time a request may take to be answered (up to the response's head): 408 beyond.
+    pub request: Duration,
+    /// Longest life of a connection however busy (bounds a client reading very slowly).
+    pub connection: Duration,
+    /// Connections served at once.
+    pub max_connections: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            header_read: Duration::from_secs(10),
+            request: Duration::from_secs(30),
+            connection: Duration::from_secs(600),
+            max_connections: connection_cap(),
+        }
+    }
+}
+
+/// Largest request head read, bytes (hyper's buffer; a longer head closes the connection).
+const MAX_HEAD_BYTES: usize = 64 * 1024;
+/// Longest path segment served, bytes as sent: a file name is at most 255 bytes, and the
+/// precompressed twin adds `.br`.
+const MAX_SEGMENT: usize = 250;
+/// Longest path served, bytes as sent.
+const MAX_PATH: usize = 2048;
+/// Characters of a path that a log line shows.
+pub const LOGGED_PATH: usize = 160;
+
+/// Connections at once: 256, or fewer where the open-file limit is low (each connection is a
+/// socket and, while a file is sent, a file).
+fn connection_cap() -> usize {
+    #[cfg(unix)]
+    {
+        let limit = rustix::process::getrlimit(rustix::process::Resource::Nofile);
+        if let Some(soft) = limit.current {
+            return ((soft.saturating_sub(32) / 2) as usize).clamp(4, 256);
+        }
+    }
+    256
+}
 
 /// The site in `dir` as a router (also what the tests drive).
 pub fn router(dir: &Path) -> Router {
+    router_with(dir, Limits::default())
+}
+
+fn router_with(dir: &Path, limits: Limits) -> Router {
     let files = ServeDir::new(dir)
         .append_index_html_on_directories(true)
         .precompressed_br()
@@ -37,6 +103,25 @@ pub fn router(dir: &Path) -> Router {
     Router::new()
         .fallback_service(files)
         .layer(middleware::from_fn(site_headers))
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::REQUEST_TIMEOUT,
+            limits.request,
+        ))
+}
+
+/// A path that names no file this site can have: a segment or the whole too long.
+fn too_long(path: &str) -> bool {
+    path.len() > MAX_PATH || path.split('/').any(|s| s.len() > MAX_SEGMENT)
+}
+
+/// A path as a log line shows it: cut to [`LOGGED_PATH`] characters, with its length.
+pub fn logged(path: &str) -> String {
+    if path.chars().count() <= LOGGED_PATH {
+        path.to_string()
+    } else {
+        let head: String = path.chars().take(LOGGED_PATH).collect();
+        format!("{head}… ({} bytes)", path.len())
+    }
 }
 
 async fn not_found() -> Response {
@@ -52,7 +137,7 @@ fn hidden(path: &str) -> bool {
 async fn site_headers(req: Request, next: Next) -> Response {
     let method = req.method().clone();
     let path = req.uri().path().to_string();
-    let mut res = if hidden(&path) {
+    let mut res = if hidden(&path) || too_long(&path) {
         not_found().await
     } else {
         next.run(req).await
@@ -67,7 +152,12 @@ async fn site_headers(req: Request, next: Next) -> Response {
                 HeaderValue::from_static("text/plain; charset=utf-8"),
             );
         }
-        eprintln!("{method} {path} -> {}", status.as_u16());
+        let _ = writeln!(
+            std::io::stderr(),
+            "{method} {} -> {}",
+            logged(&path),
+            status.as_u16()
+        );
     } else {
         h.insert(header::CACHE_CONTROL, HeaderValue::from_static("no-cache"));
     }
@@ -113,10 +203,41 @@ pub fn serve(dir: &Path, host: &str, port: u16) -> Result<()> {
             })?;
         let addr = listener.local_addr()?;
         announce(&dir, addr)?;
-        axum::serve(listener, router(&dir))
-            .await
-            .context("the server stopped")
+        serve_on(listener, router(&dir), Limits::default()).await;
+        Ok(())
     })
+}
+
+/// Accepts connections on `listener` and serves `app` on each, within `limits`, forever.
+pub async fn serve_on(listener: tokio::net::TcpListener, app: Router, limits: Limits) {
+    let permits = Arc::new(tokio::sync::Semaphore::new(limits.max_connections.max(1)));
+    let mut http = hyper::server::conn::http1::Builder::new();
+    http.timer(TokioTimer::new())
+        .header_read_timeout(limits.header_read)
+        .keep_alive(true)
+        .max_buf_size(MAX_HEAD_BYTES);
+    loop {
+        let Ok(permit) = permits.clone().acquire_owned().await else {
+            return;
+        };
+        let stream = match listener.accept().await {
+            Ok((stream, _)) => stream,
+            Err(e) => {
+                // Out of file descriptors, a connection reset before accept: wait a little
+                // rather than spin.
+                let _ = writeln!(std::io::stderr(), "web-build serve: accept failed: {e}");
+                tokio::time::sleep(Duration::from_millis(100)).await;
+                continue;
+            }
+        };
+        let _ = stream.set_nodelay(true);
+        let conn =
+            http.serve_connection(TokioIo::new(stream), TowerToHyperService::new(app.clone()));
+        tokio::spawn(async move {
+            let _permit = permit;
+            let _ = tokio::time::timeout(limits.connection, conn).await;
+        });
+    }
 }
 
 fn announce(dir: &Path, addr: SocketAddr) -> Result<()> {
@@ -270,6 +391,101 @@ mod tests {
             assert_eq!(header(&g, "cache-control"), "no-store", "{path}");
             assert_ne!(g.body, b"no", "{path}");
         }
+    }
+
+    #[test]
+    fn over_long_names_are_not_found_and_logged_short() {
+        let site = site();
+        let long = format!("/{}", "a".repeat(256));
+        let g = get(&site, &long, &[]);
+        assert_eq!(g.status, 404);
+        let g = get(&site, &format!("/pkg/{}.wasm", "b".repeat(300)), &[]);
+        assert_eq!(g.status, 404);
+        let g = get(&site, &"/x".repeat(1500), &[]);
+        assert_eq!(g.status, 404);
+        let line = logged(&long);
+        assert!(line.chars().count() < LOGGED_PATH + 20, "{line}");
+        assert!(line.ends_with("(257 bytes)"), "{line}");
+        assert_eq!(logged("/pkg/m.wasm"), "/pkg/m.wasm");
+    }
+
+    /// A server on a free port of 127.0.0.1 with these limits, on its own runtime thread.
+    fn spawn_server(site: &Path, limits: Limits) -> SocketAddr {
+        let std_listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        std_listener.set_nonblocking(true).unwrap();
+        let addr = std_listener.local_addr().unwrap();
+        let app = router_with(site, limits);
+        std::thread::spawn(move || {
+            let rt = tokio::runtime::Builder::new_multi_thread()
+                .worker_threads(2)
+                .enable_all()
+                .build()
+                .unwrap();
+            rt.block_on(async move {
+                let listener = tokio::net::TcpListener::from_std(std_listener).unwrap();
+                serve_on(listener, app, limits).await;
+            });
+        });
+        addr
+    }
+
+    /// `GET path` on a new connection; the status and how long the answer took.
+    fn timed_get(addr: SocketAddr, path: &str) -> (u16, std::time::Duration) {
+        use std::io::Read;
+        let t0 = std::time::Instant::now();
+        let mut c = std::net::TcpStream::connect(addr).unwrap();
+        c.set_read_timeout(Some(std::time::Duration::from_secs(20)))
+            .unwrap();
+        write!(
+            c,
+            "GET {path} HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n"
+        )
+        .unwrap();
+        let mut head = [0u8; 12];
+        c.read_exact(&mut head).unwrap();
+        let status = std::str::from_utf8(&head[9..12]).unwrap().parse().unwrap();
+        (status, t0.elapsed())
+    }
+
+    #[test]
+    fn fault_slow_clients_are_shed_while_others_are_served() {
+        use std::io::Read;
+        let site = site();
+        let limits = Limits {
+            header_read: Duration::from_millis(600),
+            request: Duration::from_secs(5),
+            connection: Duration::from_secs(30),
+            max_connections: 4,
+        };
+        let addr = spawn_server(&site, limits);
+        // Twice as many connections as the server serves at once, each with half a request
+        // head, held open.
+        let mut slow: Vec<std::net::TcpStream> = (0..8)
+            .map(|_| {
+                let mut c = std::net::TcpStream::connect(addr).unwrap();
+                c.write_all(b"GET /index.html HTTP/1.1\r\nHost: t\r\nX-Slow: ")
+                    .unwrap();
+                c
+            })
+            .collect();
+        // An idle kept-alive connection, after one answered request.
+        let mut idle = std::net::TcpStream::connect(addr).unwrap();
+        write!(idle, "GET / HTTP/1.1\r\nHost: t\r\n\r\n").unwrap();
+        // A normal client is still answered: at worst after the slow ones time out.
+        let (status, took) = timed_get(addr, "/index.html");
+        assert_eq!(status, 200);
+        assert!(took < Duration::from_secs(5), "answered after {took:?}");
+        // The slow and the idle ones were closed by the server within its timeouts.
+        let t0 = std::time::Instant::now();
+        for c in slow.iter_mut().chain([&mut idle]) {
+            c.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+            let mut buf = Vec::new();
+            // EOF (possibly after an answer): the server closed it.
+            c.read_to_end(&mut buf).unwrap();
+        }
+        assert!(t0.elapsed() < Duration::from_secs(8), "{:?}", t0.elapsed());
+        // And the server goes on serving.
+        assert_eq!(timed_get(addr, "/pkg/m.wasm").0, 200);
     }
 
     #[test]

@@ -1,0 +1,153 @@
+//! Work items on several threads with the results handed over in item order, as they finish,
+//! holding at most a window of results ahead of the next one due: what lets a sweep stream
+//! `results.jsonl` in run order (the same bytes whatever the thread count) with memory bounded
+//! however many runs there are. Reusable for any per-item job (tune's evaluations).
+
+use super::error::CliError;
+use std::collections::BTreeMap;
+use std::sync::{Condvar, Mutex};
+
+/// Results handed out ahead of the next one due, per thread: a thread waits rather than run
+/// further ahead (a slow item holds back at most this many finished ones per thread).
+const AHEAD_PER_THREAD: usize = 64;
+
+struct State<T> {
+    /// Next position of `items` to hand to a thread.
+    next: usize,
+    /// Next position due to the sink.
+    due: usize,
+    done: BTreeMap<usize, T>,
+    /// The sink failed or a worker panicked: everyone stops.
+    stop: bool,
+    panicked: Option<usize>,
+}
+
+/// Runs `work(item)` for every item on `threads` threads and calls `sink(item, result)` on the
+/// calling thread in the items' order, as soon as each is next. Stops at the sink's first
+/// error (items in progress finish, nothing new starts) and returns it.
+pub fn run_ordered<T: Send>(
+    items: &[usize],
+    threads: usize,
+    work: impl Fn(usize) -> T + Sync,
+    mut sink: impl FnMut(usize, T) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    let window = threads.max(1) * AHEAD_PER_THREAD;
+    let state = Mutex::new(State {
+        next: 0,
+        due: 0,
+        done: BTreeMap::new(),
+        stop: false,
+        panicked: None,
+    });
+    let changed = Condvar::new();
+    let lock = || state.lock().unwrap_or_else(|p| p.into_inner());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1) {
+            scope.spawn(|| loop {
+                let pos = {
+                    let mut s = lock();
+                    while !s.stop && s.next < items.len() && s.next >= s.due + window {
+                        s = changed.wait(s).unwrap_or_else(|p| p.into_inner());
+                    }
+                    if s.stop || s.next >= items.len() {
+                        return;
+                    }
+                    s.next += 1;
+                    s.next - 1
+                };
+                let out =
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(items[pos])));
+                let mut s = lock();
+                match out {
+                    Ok(r) => {
+                        s.done.insert(pos, r);
+                    }
+                    Err(_) => {
+                        s.stop = true;
+                        s.panicked.get_or_insert(items[pos]);
+                    }
+                }
+                changed.notify_all();
+            });
+        }
+        let result = (|| {
+            for pos in 0..items.len() {
+                let r = {
+                    let mut s = lock();
+                    loop {
+                        if let Some(r) = s.done.remove(&pos) {
+                            s.due = pos + 1;
+                            changed.notify_all();
+                            break r;
+                        }
+                        if let Some(item) = s.panicked {
+                            return Err(CliError::Internal { item });
+                        }
+                        s = changed.wait(s).unwrap_or_else(|p| p.into_inner());
+                    }
+                };
+                sink(items[pos], r)?;
+            }
+            Ok(())
+        })();
+        if result.is_err() {
+            lock().stop = true;
+            changed.notify_all();
+        }
+        result
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn results_come_in_item_order_whatever_finishes_first() {
+        let items: Vec<usize> = (0..500).collect();
+        for threads in [1, 3, 8] {
+            let mut got = Vec::new();
+            run_ordered(
+                &items,
+                threads,
+                |i| {
+                    // Uneven work: later items often finish first.
+                    std::thread::sleep(std::time::Duration::from_micros(
+                        ((i * 7919) % 13) as u64 * 50,
+                    ));
+                    i * 2
+                },
+                |i, r| {
+                    got.push((i, r));
+                    Ok(())
+                },
+            )
+            .unwrap();
+            assert_eq!(got, items.iter().map(|&i| (i, i * 2)).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn the_sinks_error_stops_the_work() {
+        let items: Vec<usize> = (0..10_000).collect();
+        let started = std::sync::atomic::AtomicUsize::new(0);
+        let e = run_ordered(
+            &items,
+            2,
+            |i| {
+                started.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                i
+            },
+            |i, _| {
+                if i == 10 {
+                    Err(CliError::Usage("stop"))
+                } else {
+                    Ok(())
+                }
+            },
+        )
+        .unwrap_err();
+        assert_eq!(e.to_string(), "stop");
+        assert!(started.into_inner() < 10 + 2 * 2 * AHEAD_PER_THREAD);
+    }
+}
