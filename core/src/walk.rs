@@ -582,7 +582,7 @@ mod tests {
             ),
             (
                 FallReason::Stopped {
-                    since_s: 3.14,
+                    since_s: 3.12,
                     limit_s: 3.0,
                 },
                 "stopped walking: no step for 3.1 s (limit 3 s)",

@@ -15,8 +15,8 @@ pub enum CliError {
     Input {
         /// The prefix naming the flag or run.
         at: String,
-        /// The core's refusal.
-        source: biped_core::Error,
+        /// The core's refusal (boxed: it is large, and errors travel by value).
+        source: Box<biped_core::Error>,
     },
     /// A flag's value the command cannot use.
     #[error("{flag}: {message}")]
@@ -184,7 +184,7 @@ pub enum ShardProblem {
     Field(&'static str),
     /// The definition does not expand.
     #[error("definition: {0}")]
-    Definition(biped_core::Error),
+    Definition(Box<biped_core::Error>),
     /// The recorded fingerprint is not the definition's.
     #[error("the definition gives fingerprint {computed}, not the {recorded} it records (edited, or written by another version of biped?)")]
     Fingerprint {
@@ -273,7 +273,7 @@ impl CliError {
     pub fn input(at: impl Into<String>, source: biped_core::Error) -> Self {
         CliError::Input {
             at: at.into(),
-            source,
+            source: Box::new(source),
         }
     }
 
@@ -306,7 +306,7 @@ impl CliError {
 
 /// A byte count for people: `812 kB`, `80.1 GB` (decimal units, as `df -H` prints them).
 pub fn bytes(n: u64) -> String {
-    let units = ["B", "kB", "MB", "GB", "TB", "PB"];
+    let units = ["B", "kB", "MB", "GB", "TB", "PB", "EB"];
     let mut v = n as f64;
     let mut u = 0;
     while v >= 1000.0 && u + 1 < units.len() {

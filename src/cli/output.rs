@@ -447,6 +447,26 @@ mod tests {
     }
 
     #[test]
+    fn work_that_would_not_fit_is_refused_with_the_figures() {
+        let root = scratch("space");
+        let out = root.join("not-yet").join("out");
+        check_space(&out, 1000, "a little").unwrap();
+        let e = check_space(&out, u64::MAX, "86400000 rows of trace.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("--out: "), "{e}");
+        assert!(
+            e.contains("needs about 18 EB (86400000 rows of trace.csv)"),
+            "{e}"
+        );
+        assert!(
+            e.contains(&format!("but {} has only", root.display())),
+            "{e}"
+        );
+        let _ = fs::remove_dir_all(&root);
+    }
+
+    #[test]
     fn a_journal_resumes_after_its_last_complete_line() {
         let root = scratch("journal");
         let p = root.join("j.jsonl");

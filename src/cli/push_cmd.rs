@@ -61,13 +61,13 @@ pub fn run(a: PushArgs) -> Result<(), CliError> {
     };
     opts.validate().map_err(|e| match e {
         // The option's name as the flag spells it.
-        biped_core::Error::Analysis { part, message } => CliError::Input {
-            at: "--".into(),
-            source: biped_core::Error::Analysis {
+        biped_core::Error::Analysis { part, message } => CliError::input(
+            "--",
+            biped_core::Error::Analysis {
                 part: part.replace('_', "-"),
                 message,
             },
-        },
+        ),
         e => CliError::input("--", e),
     })?;
     let pool = super::thread_pool(a.jobs)?;

@@ -65,7 +65,7 @@ fn out_names() -> Vec<&'static str> {
     names
 }
 
-/// Bytes of `trace.csv` per control sample, about (0.9–1.0 kB measured; the check errs high).
+/// Bytes of `trace.csv` per control sample, about (0.92 kB measured for `paper`; errs high).
 const TRACE_ROW_BYTES: u64 = 1_100;
 /// Room for the figures, `steps.csv` and `summary.json`.
 const FIXED_BYTES: u64 = 5_000_000;

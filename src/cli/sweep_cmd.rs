@@ -148,7 +148,7 @@ fn shard_of(
     Ok(None)
 }
 
-/// Bytes a row of `results.jsonl` takes, about (1.0–1.3 kB measured; the check errs high).
+/// Bytes a row of `results.jsonl` takes, about (1.0–1.2 kB measured; errs high).
 const ROW_BYTES: u64 = 1_600;
 /// Bytes a line of `cells.csv` takes, about.
 const CELL_BYTES: u64 = 500;

@@ -136,7 +136,7 @@ pub fn read_info(dir: &Path) -> Result<InfoFile, CliError> {
             ((index, count), false)
         }
     };
-    let sweep = Sweep::new(&definition).map_err(|e| bad(ShardProblem::Definition(e)))?;
+    let sweep = Sweep::new(&definition).map_err(|e| bad(ShardProblem::Definition(Box::new(e))))?;
     if sweep.fingerprint() != recorded {
         return Err(bad(ShardProblem::Fingerprint {
             computed: sweep.fingerprint(),

@@ -187,3 +187,63 @@ pub fn test_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+#[cfg(test)]
+mod flag_tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_flags_parse_as_the_scripts_write_them() {
+        Cli::command().debug_assert();
+        let parse = |args: &[&str]| {
+            Cli::try_parse_from(["web-build"].iter().chain(args)).map(|c| c.command)
+        };
+        match parse(&[
+            "build",
+            "--release",
+            "--out=/site",
+            "--no-opt",
+            "--keep-names",
+        ])
+        .unwrap()
+        {
+            Cmd::Build {
+                release: true,
+                out: Some(out),
+                no_opt: true,
+                opt: false,
+                keep_names: true,
+                node_out: None,
+            } => assert_eq!(out, PathBuf::from("/site")),
+            other => panic!("{other:?}"),
+        }
+        match parse(&["serve", "--dir", "d", "--port", "0", "--host", "0.0.0.0"]).unwrap() {
+            Cmd::Serve { dir, port, host } => {
+                assert_eq!(
+                    (dir, port, host.as_str()),
+                    (Some("d".into()), Some(0), "0.0.0.0")
+                )
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse(&["clippy", "--", "-W", "clippy::pedantic"]).unwrap() {
+            Cmd::Clippy { args } => assert_eq!(args, ["-W", "clippy::pedantic"]),
+            other => panic!("{other:?}"),
+        }
+        match parse(&["check-size", "--budget", "b.toml"]).unwrap() {
+            Cmd::CheckSize { dir: None, budget } => assert_eq!(budget, Some("b.toml".into())),
+            other => panic!("{other:?}"),
+        }
+        for bad in [
+            &["build", "--bogus"][..],
+            &["build", "--opt", "--no-opt"],
+            &["serve", "--port", "x"],
+            &["clippy", "-W"],
+            &["frobnicate"],
+            &[],
+        ] {
+            assert!(parse(bad).is_err(), "{bad:?}");
+        }
+    }
+}
