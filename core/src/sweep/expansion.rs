@@ -727,7 +727,7 @@ mod tests {
     }
 
     #[test]
-    fn log_axes_default_for_gains_and_end_exactly() {
+    fn gains_get_log_axes_unless_told_and_end_exactly() {
         let s = Sweep::new(&def(&["kp=1000:100000:3"])).unwrap();
         let v = &s.axes()[0].values;
         assert_eq!(v[0], 1000.0);
