@@ -126,6 +126,24 @@ pub enum Error {
         /// Why, in one line.
         message: String,
     },
+    /// A tune definition that cannot be searched: the part at fault (`free`, `objective`,
+    /// `budget` …) and why.
+    #[error("{part}: {message}")]
+    Tune {
+        /// The part of the definition.
+        part: String,
+        /// Why, in one line.
+        message: String,
+    },
+    /// A registry key that a search cannot make free, and why (it is the objective's, the
+    /// world's, or not a number).
+    #[error("{key} cannot be tuned: {reason}")]
+    NotTunable {
+        /// Registry key.
+        key: &'static str,
+        /// Why not.
+        reason: String,
+    },
     /// A timed event that cannot apply: its key, value, time or push numbers.
     #[error("event e={event}: {message}")]
     Event {
@@ -182,6 +200,7 @@ impl Error {
             | Error::UnknownChoice { key, .. } => Some(key),
             Error::UnknownKey { key, .. } => Some(key),
             Error::Conflict { first, .. } => Some(first),
+            Error::NotTunable { key, .. } => Some(key),
             _ => None,
         }
     }

@@ -8,7 +8,7 @@
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
 //! `error` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
 //! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
-//! `sweep`, `timeline` → `analysis`.
+//! `sweep`, `timeline` → `analysis` → `tune`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -30,6 +30,7 @@ pub mod sweep;
 pub mod terrain;
 pub mod timeline;
 pub mod trace;
+pub mod tune;
 pub mod walk;
 
 pub use error::Error;

@@ -5,7 +5,9 @@
 //! Storage is bounded: per-step records stop after [`MAX_STEP_RECORDS`] (counters go on), and the
 //! torso window of the last seconds is a fixed ring, so a walk may run for hours.
 
+use crate::model::NQ;
 use crate::sample::Sample;
+use crate::dynamics::RoleTorques;
 use crate::sim::Sim;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -94,6 +96,28 @@ pub struct Metrics {
     last_foot_x: f64,
     last_touchdown: f64,
     dt: f64,
+    /// Positive actuator work since the start, J ([`positive_actuator_power`] integrated).
+    work_positive: f64,
+    /// The work and support-foot x at the touchdown that ends the unsettled steps
+    /// ([`SETTLE_STEPS`] touchdowns in), and at the latest touchdown after it.
+    work_settled: Option<[f64; 2]>,
+    work_last: Option<[f64; 2]>,
+    /// Weight m g of the walker, N.
+    weight: f64,
+}
+
+/// Mechanical power the actuators put in, W: Σ_j max(0, τ_j q̇_j) over the four joints, with
+/// τ the torque applied (after the actuator limit) in role order `[τst1, τst2, τsw2, τsw1]` and
+/// q̇_j the rate of the relative angle it acts on (`q[3..7]`: a torque on the joint between
+/// links k and k+1 does the work τ (δφ_{k+1} − δφ_k), eq. 1's Bᵀτ). Only positive parts count:
+/// the actuators are taken not to recover energy when they brake (the usual definition of the
+/// mechanical cost of transport, e.g. Collins et al., Science 2005).
+pub fn positive_actuator_power(tau: &RoleTorques, qd: &[f64; NQ]) -> f64 {
+    let mut p = 0.0;
+    for j in 0..4 {
+        p += (tau[j] * qd[j + 3]).max(0.0);
+    }
+    p
 }
 
 impl Metrics {
@@ -136,6 +160,10 @@ impl Metrics {
             last_foot_x: sim.state.q[0],
             last_touchdown: sim.state.time,
             dt: sim.params.dt,
+            work_positive: 0.0,
+            work_settled: None,
+            work_last: None,
+            weight: sim.model.m_total * sim.model.body.gravity,
         }
     }
 
@@ -205,6 +233,10 @@ impl Metrics {
         if d.contact_st.slipping {
             self.slip_time += self.dt;
         }
+        // The torques were held over the step; the rates are the step's new ones (the ones
+        // the positions advanced with).
+        let tau = sim.torques().to_roles(sim.state.support);
+        self.work_positive += positive_actuator_power(&tau, &sim.state.qd) * self.dt;
         if touchdown {
             let foot_x = sim.state.q[0];
             let last_foot_x = self.last_foot_x;
@@ -220,6 +252,12 @@ impl Metrics {
             self.last_foot_x = foot_x;
             self.last_touchdown = t;
             self.touchdowns += 1;
+            let mark = [self.work_positive, foot_x];
+            if self.touchdowns as usize == SETTLE_STEPS {
+                self.work_settled = Some(mark);
+            } else if self.touchdowns as usize > SETTLE_STEPS {
+                self.work_last = Some(mark);
+            }
             if self.steps.len() < MAX_STEP_RECORDS {
                 self.steps.push(StepRecord {
                     start: t,
@@ -290,6 +328,22 @@ impl Metrics {
     pub fn heap_bytes(&self) -> usize {
         self.steps.capacity() * std::mem::size_of::<StepRecord>()
             + self.torso_recent.capacity() * std::mem::size_of::<(u64, f64)>()
+    }
+
+    /// Mechanical cost of transport over the settled steps: the positive actuator work from
+    /// the touchdown that ends step [`SETTLE_STEPS`] to the latest touchdown, over the weight
+    /// m g times the distance between those two footholds (whole steps, so the hip's travel
+    /// equals the feet's). Dimensionless; None before a settled step is complete, or without
+    /// gravity or forward travel.
+    pub fn cot_mech(&self) -> Option<f64> {
+        let (a, b) = (self.work_settled?, self.work_last?);
+        let d = b[1] - a[1];
+        (d > 0.0 && self.weight > 0.0).then(|| (b[0] - a[0]) / (self.weight * d))
+    }
+
+    /// Positive actuator work since the start of the walk, J.
+    pub fn work_positive(&self) -> f64 {
+        self.work_positive
     }
 
     /// MSM speeds of the settled steps (from step [`SETTLE_STEPS`] on).
@@ -363,6 +417,10 @@ pub struct Summary {
     pub step_duration_mean_s: Option<f64>,
     /// Hash of the whole trajectory (16 hex digits).
     pub trace_hash: String,
+    /// Mechanical cost of transport over the settled steps (positive actuator work / (m g
+    /// distance), [`Metrics::cot_mech`]); None before a settled step is complete.
+    #[serde(default)]
+    pub cot_mech: Option<f64>,
 }
 
 /// The mean, or None for no values.
@@ -425,6 +483,7 @@ impl Summary {
             },
             step_duration_mean_s: mean(m.steps.iter().filter(done).map(|r| r.duration)),
             trace_hash: format!("{hash:016x}"),
+            cot_mech: m.cot_mech(),
         }
     }
 }
@@ -433,9 +492,50 @@ impl Summary {
 mod tests {
     use super::*;
     use crate::contact::ContactParams;
-    use crate::model::{Model, Side, TABLE2_Q};
+    use crate::model::{Model, Side, NQ, TABLE2_Q};
     use crate::sim::{SimParams, State};
     use crate::terrain::Terrain;
+
+    #[test]
+    fn cot_mech_is_the_positive_work_over_weight_and_distance_of_the_settled_steps() {
+        use crate::sim::JointTorques;
+        let mut sim = Sim::new(
+            Model::table1(),
+            Terrain::Flat,
+            ContactParams::default(),
+            SimParams::default(),
+            State::at_rest(TABLE2_Q, Side::Right),
+        )
+        .unwrap();
+        let tau = [10.0, -20.0, 5.0, 3.0];
+        sim.set_torques(JointTorques::from_roles(&tau, sim.state.support));
+        let mut qd = [0.0; NQ];
+        qd[3] = 2.0; // +20 W
+        qd[4] = 1.0; // −20 W: braking, not counted
+        qd[5] = -1.0; // −5 W: braking
+        qd[6] = 0.5; // +1.5 W
+        sim.state.qd = qd;
+        assert_eq!(positive_actuator_power(&tau, &qd), 21.5);
+        let dt = sim.params.dt;
+        let mut m = Metrics::new(&sim, 1e-3);
+        let (per_step, length) = (400, 0.3);
+        for step in 0..12 {
+            for i in 0..per_step {
+                let touchdown = i == per_step - 1;
+                if touchdown {
+                    sim.state.q[0] += length;
+                }
+                m.on_physics_step(&sim, touchdown);
+            }
+            // Not before a whole settled step.
+            assert_eq!(m.cot_mech().is_some(), step >= SETTLE_STEPS, "step {step}");
+        }
+        let weight = sim.model.m_total * sim.model.body.gravity;
+        let want = 21.5 * per_step as f64 * dt / (weight * length);
+        let got = m.cot_mech().unwrap();
+        assert!((got - want).abs() <= 1e-9 * want, "{got} vs {want}");
+        assert!((m.work_positive() - 21.5 * 12.0 * per_step as f64 * dt).abs() < 1e-9);
+    }
 
     #[test]
     fn the_recent_torso_maximum_is_the_maximum_of_the_last_window() {

@@ -21,6 +21,7 @@ const LAYERS: &[&[&str]] = &[
     &["run"],
     &["compare", "scenarios", "sweep", "timeline"],
     &["analysis"],
+    &["tune"],
 ];
 
 fn layer(module: &str) -> Option<usize> {

@@ -21,7 +21,7 @@ pub const LINK_VERSION: u32 = 1;
 pub const MAX_FRAGMENT: usize = 16384;
 
 /// Keys a link gives that are not registry parameters: the header, events, the comparison run.
-const RESERVED: &[&str] = &["v", "preset", EVENT_KEY, COMPARE_KEY, MAP_KEY];
+const RESERVED: &[&str] = &["v", "preset", EVENT_KEY, COMPARE_KEY, MAP_KEY, TUNE_KEY];
 /// The key of a timed event.
 const EVENT_KEY: &str = "e";
 /// The key of the run a comparison is made against.
@@ -276,6 +276,21 @@ pub const MAP_KEY: &str = "map";
 /// The map settings a link carries (the value of its last `map=` pair, percent-decoded), if
 /// any. The text is read by the sweeps (`SweepDef::from_map_text`), above this module.
 pub fn map_part(text: &str) -> Option<String> {
+    reserved_part(text, MAP_KEY)
+}
+
+/// The link key of an auto-tune's definition (`tune=free=kv,h1;budget=100;seed=1;objective=reach`):
+/// not a parameter, so the preset reader skips it. The text is read by `tune::Spec::parse`.
+pub const TUNE_KEY: &str = "tune";
+
+/// The tune definition a link carries (the value of its last `tune=` pair, percent-decoded), if
+/// any.
+pub fn tune_part(text: &str) -> Option<String> {
+    reserved_part(text, TUNE_KEY)
+}
+
+/// The value of the last `key=` pair of a link's fragment, percent-decoded.
+fn reserved_part(text: &str, key: &str) -> Option<String> {
     let t = text.trim();
     if t.len() > MAX_FRAGMENT {
         return None;
@@ -283,7 +298,7 @@ pub fn map_part(text: &str) -> Option<String> {
     let frag = t.find('#').map_or(t, |i| &t[i + 1..]);
     frag.split('&')
         .filter_map(|pair| pair.split_once('='))
-        .filter(|(k, _)| *k == MAP_KEY)
+        .filter(|(k, _)| *k == key)
         .map(|(_, v)| percent_decode(v))
         .next_back()
 }

@@ -13,7 +13,7 @@ pub mod registry;
 pub use constraints::Rule;
 pub use link::{
     apply_set, comparison_fragment, event_text, fragment, link, map_part, parse_event, parse_link,
-    Notice, Parsed, LINK_VERSION, MAP_KEY, MAX_FRAGMENT,
+    tune_part, Notice, Parsed, LINK_VERSION, MAP_KEY, MAX_FRAGMENT, TUNE_KEY,
 };
 pub use registry::{param, param_or_err, Group, Kind, Param, Scale, GROUPS, PARAMS, TERRAIN_KINDS};
 
