@@ -2,7 +2,9 @@
 # The cluster-engine test of `biped sweep`: makes (once) a Python venv with Ray from PyPI in the
 # cargo target folder, builds the CLI, and runs tests/engine/ray_sweep.py, which starts a local
 # Ray cluster, runs a sweep's shards as Ray tasks, merges them and compares with a
-# single-process sweep byte for byte. Idempotent; quiet when everything is there.
+# single-process sweep byte for byte; then tests/engine/ray_tune.py, which drives an auto-tune
+# through its state file with each generation's candidates as Ray tasks and compares its files
+# with the single-process tune's. Idempotent; quiet when everything is there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
@@ -29,4 +31,5 @@ if ! "$py" -c "import ray, yaml, sys; sys.exit(ray.__version__ != '$RAY_VERSION'
   "$venv/bin/pip" install -q --disable-pip-version-check "ray==$RAY_VERSION" pyyaml
 fi
 cargo build --release --locked --bin biped --quiet
-exec "$py" tests/engine/ray_sweep.py --biped "$target_dir/release/biped"
+"$py" tests/engine/ray_sweep.py --biped "$target_dir/release/biped"
+exec "$py" tests/engine/ray_tune.py --biped "$target_dir/release/biped"

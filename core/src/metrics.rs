@@ -5,9 +5,9 @@
 //! Storage is bounded: per-step records stop after [`MAX_STEP_RECORDS`] (counters go on), and the
 //! torso window of the last seconds is a fixed ring, so a walk may run for hours.
 
+use crate::dynamics::RoleTorques;
 use crate::model::NQ;
 use crate::sample::Sample;
-use crate::dynamics::RoleTorques;
 use crate::sim::Sim;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;

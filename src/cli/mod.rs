@@ -1,6 +1,7 @@
 //! The `biped` command line: `model` (cross-check the dynamics), `run` (a walk, its summary,
 //! trace and figures), `link` (a share link), `params` and `sweep` (robustness maps), and the
-//! analyses `push-recovery`, `stability` and `ground`.
+//! analyses `push-recovery`, `stability` and `ground`, and the auto-tune `tune` with its
+//! `score`.
 //!
 //! Errors never panic: every failure is reported as one line on stderr with exit code 2.
 
@@ -11,8 +12,10 @@ pub mod params_cmd;
 mod preset_arg;
 mod push_cmd;
 mod run_cmd;
+mod score_cmd;
 mod stability_cmd;
 mod sweep_cmd;
+mod tune_cmd;
 
 /// Where `serve` puts the app; links default to it.
 pub use crate::DEFAULT_BASE_URL;
@@ -51,6 +54,11 @@ enum Command {
     /// The ground behind section 4's "< 2000 N": the whole table over K_n × D_n with each
     /// ground's static penetration, damping ratio and landing restitution.
     Ground(ground_cmd::GroundArgs),
+    /// Auto-tune: CMA-ES over free parameters for an objective (all cores, or step by step
+    /// from a state file for a cluster engine: init, ask, eval, tell).
+    Tune(tune_cmd::TuneArgs),
+    /// An auto-tune objective's score of one preset, with its held-out split.
+    Score(score_cmd::ScoreArgs),
 }
 
 /// A rayon pool of `jobs` threads (default: every core).
@@ -143,6 +151,8 @@ pub fn main() -> i32 {
         Command::PushRecovery(a) => push_cmd::run(a),
         Command::Stability(a) => stability_cmd::run(a),
         Command::Ground(a) => ground_cmd::run(a),
+        Command::Tune(a) => tune_cmd::run(a),
+        Command::Score(a) => score_cmd::run(a),
     };
     match result {
         Ok(()) => 0,

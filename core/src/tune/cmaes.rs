@@ -2,9 +2,9 @@
 //! that minimises over ℝⁿ: [`CmaEs::ask`] draws a generation, the caller evaluates it however
 //! it likes (threads, web workers, a cluster), [`CmaEs::tell`] takes the values in order.
 //!
-//! The algorithm and every default are those of N. Hansen, *The CMA Evolution Strategy: A
-//! Tutorial* (arXiv:1604.00772, 2016), with its negative recombination weights (active CMA,
-//! as the Python `cma` package uses by default). The eigendecomposition of C is a cyclic Jacobi
+//! The algorithm and its defaults are those of N. Hansen, *The CMA Evolution Strategy: A
+//! Tutorial* (arXiv:1604.00772, 2016), with its negative recombination weights (active CMA),
+//! and the two constants (c_σ, c_μ) as the Python `cma` package 4.x sets them by default. The eigendecomposition of C is a cyclic Jacobi
 //! iteration in a fixed order, and every transcendental is `libm`'s, so a seed gives the same
 //! generations bit for bit natively and in WebAssembly. The state is plain data (serde): a
 //! stopped search resumes exactly.
@@ -45,7 +45,8 @@ pub fn default_population(n: usize) -> usize {
 }
 
 impl CmaParams {
-    /// The tutorial's defaults for dimension `n ≥ 1` and population `lambda ≥ 2`.
+    /// The defaults for dimension `n ≥ 1` and population `lambda ≥ 2` (tutorial, Table 1, with
+    /// pycma's c_σ and c_μ).
     pub fn new(n: usize, lambda: usize) -> Self {
         let nf = n as f64;
         let mu = lambda / 2;
@@ -61,14 +62,16 @@ impl CmaParams {
         } else {
             sum_neg * sum_neg / neg.iter().map(|w| w * w).sum::<f64>()
         };
-        let c_sigma = (mu_eff + 2.0) / (nf + mu_eff + 5.0);
+        // The tutorial writes n + μ_eff + 5 here and leaves out the ¼ in c_μ below; these are
+        // the refinements pycma (Hansen's reference implementation, 4.x) uses by default.
+        let c_sigma = (mu_eff + 2.0) / (nf + mu_eff + 3.0);
         let d_sigma =
             1.0 + 2.0 * (libm::sqrt((mu_eff - 1.0) / (nf + 1.0)) - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let alpha_cov = 2.0;
         let c_1 = alpha_cov / ((nf + 1.3) * (nf + 1.3) + mu_eff);
         let c_mu = (1.0 - c_1).min(
-            alpha_cov * (mu_eff - 2.0 + 1.0 / mu_eff)
+            alpha_cov * (0.25 + mu_eff - 2.0 + 1.0 / mu_eff)
                 / ((nf + 2.0) * (nf + 2.0) + alpha_cov * mu_eff / 2.0),
         );
         // Negative weights, scaled so the covariance stays positive definite (tutorial eq. 53).

@@ -4,8 +4,11 @@
 //! A tune ([`Spec`]) is a start preset, free parameters, an objective, a budget and a seed.
 //! - **Free parameters** are registry keys, each with bounds (default: the registry's range)
 //!   and a spacing (default: the registry's, logarithmic for gains where the lower bound is
-//!   positive). A key is refused ([`Error::NotTunable`]) where a search cannot honestly vary
-//!   it: on/off switches and choices (set them in the preset), the stop time, the terrain, the
+//!   positive). Whole numbers and on/off switches are rounded from the unit box (a switch is on
+//!   in its upper half). A start value outside the bounds starts the search at the nearest
+//!   bound (the start itself is still evaluated as it is). A key is refused
+//!   ([`Error::NotTunable`]) where a search cannot honestly vary it: choices (unordered: set
+//!   them in the preset), the stop time, the terrain, the
 //!   ground, the initial state, the simulation and fall settings (the world and the judge, not
 //!   the walker), the desired speed, and any key the objective's scenarios set.
 //! - **The objective** ([`Objective`], [`OBJECTIVES`]) is a named set of scenarios with a
@@ -132,11 +135,14 @@ fn not_tunable(p: &'static Param, objective_keys: &[String]) -> Option<String> {
         ("vdes", _, _) => "the desired speed is the objective's: its scenarios set or judge it",
         ("mu", _, _) => "the ground's friction is the world's, not the walker's",
         (_, _, Kind::Choice(_)) => "a choice: set it in the preset (the search varies numbers)",
-        (_, _, Kind::Bool) => "an on/off switch: set it in the preset (the search varies numbers)",
         (_, "terrain", _) => "part of the terrain the objective walks on (applies on reset)",
         (_, "contact", _) => "part of the ground the objective walks on",
-        (_, "initial", _) => "the initial state (applies on reset): every walk starts where the preset's does",
-        (_, "sim", _) | (_, "run", _) => "a setting of the simulation or of the fall test, not of the walker",
+        (_, "initial", _) => {
+            "the initial state (applies on reset): every walk starts where the preset's does"
+        }
+        (_, "sim", _) | (_, "run", _) => {
+            "a setting of the simulation or of the fall test, not of the walker"
+        }
         _ if objective_keys.iter().any(|k| k == p.key) => {
             return Some("the objective's scenarios set it".into())
         }
@@ -166,7 +172,10 @@ impl Problem {
         let objective = Objective::new(&spec.objective, &start, spec.duration)?;
         run::events_within(&start, objective.duration())?;
         if spec.free.is_empty() {
-            return Err(tune_err("free", "no free parameters: give at least one key"));
+            return Err(tune_err(
+                "free",
+                "no free parameters: give at least one key",
+            ));
         }
         if spec.free.len() > MAX_FREE {
             return Err(tune_err(
@@ -182,18 +191,24 @@ impl Problem {
         }
         if let Some(s) = spec.sigma {
             if !(s.is_finite() && s > 0.0 && s <= 1.0) {
-                return Err(tune_err("sigma", format!("{s} is not a step in (0, 1] of the unit box")));
+                return Err(tune_err(
+                    "sigma",
+                    format!("{s} is not a step in (0, 1] of the unit box"),
+                ));
             }
         }
         if let Some(p) = spec.popsize {
             if !(2..=MAX_POPSIZE).contains(&p) {
-                return Err(tune_err("popsize", format!("{p} is not in 2..{MAX_POPSIZE}")));
+                return Err(tune_err(
+                    "popsize",
+                    format!("{p} is not in 2..{MAX_POPSIZE}"),
+                ));
             }
         }
         let keys = objective.keys();
         let mut free: Vec<Free> = Vec::with_capacity(spec.free.len());
         for d in &spec.free {
-            let f = Self::free(d, &start, &keys)?;
+            let f = Self::free(d, &keys)?;
             if free.iter().any(|g| g.param.key == f.param.key) {
                 return Err(tune_err(format!("free {}", f.param.key), "given twice"));
             }
@@ -207,8 +222,8 @@ impl Problem {
         })
     }
 
-    /// One free parameter, checked against the registry, the objective and the start.
-    fn free(d: &FreeDef, start: &Preset, objective_keys: &[String]) -> Result<Free, Error> {
+    /// One free parameter, checked against the registry and the objective.
+    fn free(d: &FreeDef, objective_keys: &[String]) -> Result<Free, Error> {
         let key = d.key.trim();
         let p = param(key).ok_or_else(|| Error::UnknownKey {
             key: short(key),
@@ -233,7 +248,11 @@ impl Problem {
         if lo >= hi {
             return Err(tune_err(
                 part(),
-                format!("empty range: LO {} is not below HI {}", p.format(lo), p.format(hi)),
+                format!(
+                    "empty range: LO {} is not below HI {}",
+                    p.format(lo),
+                    p.format(hi)
+                ),
             ));
         }
         let scale = match d.scale.as_deref().map(str::trim) {
@@ -247,7 +266,10 @@ impl Problem {
             Some("lin") | Some("linear") => Scale::Linear,
             Some("log") if lo > 0.0 => Scale::Log,
             Some("log") => {
-                return Err(tune_err(part(), "log spacing needs LO > 0 (use :lin, or a positive LO)"))
+                return Err(tune_err(
+                    part(),
+                    "log spacing needs LO > 0 (use :lin, or a positive LO)",
+                ))
             }
             Some(other) => {
                 return Err(tune_err(
@@ -256,19 +278,12 @@ impl Problem {
                 ))
             }
         };
-        let v = p.get(start);
-        if v < lo || v > hi {
-            return Err(tune_err(
-                part(),
-                format!(
-                    "the start's value {} is outside the bounds {}..{}: give bounds that hold it",
-                    p.format(v),
-                    p.format(lo),
-                    p.format(hi)
-                ),
-            ));
-        }
-        Ok(Free { param: p, lo, hi, scale })
+        Ok(Free {
+            param: p,
+            lo,
+            hi,
+            scale,
+        })
     }
 
     /// The start's values of the free parameters.
@@ -289,7 +304,11 @@ impl Problem {
     /// The share-link fragment that reproduces this search: the start's own fragment with
     /// `tune=` and the spec's text.
     pub fn link(&self) -> String {
-        format!("{}&{TUNE_KEY}={}", fragment(&self.start), self.spec.to_text())
+        format!(
+            "{}&{TUNE_KEY}={}",
+            fragment(&self.start),
+            self.spec.to_text()
+        )
     }
 }
 
@@ -315,16 +334,28 @@ mod tests {
     use super::*;
 
     fn spec(free: &str, objective: &str) -> Spec {
-        Spec::parse(&format!("free={free};budget=4;objective={objective}"), "paper").unwrap()
+        Spec::parse(
+            &format!("free={free};budget=4;objective={objective}"),
+            "paper",
+        )
+        .unwrap()
     }
 
     #[test]
     fn reflection_folds_into_the_unit_box_and_bounds_map_both_ways() {
-        for (y, u) in [(0.25, 0.25), (1.25, 0.75), (-0.25, 0.25), (2.5, 0.5), (-1.5, 0.5), (1.0, 1.0)] {
+        for (y, u) in [
+            (0.25, 0.25),
+            (1.25, 0.75),
+            (-0.25, 0.25),
+            (2.5, 0.5),
+            (-1.5, 0.5),
+            (1.0, 1.0),
+        ] {
             assert!((reflect(y) - u).abs() < 1e-15, "{y}");
         }
-        let p = Problem::new(&spec("kp:1000:100000,kv:0:2,slopen:0:8", "reach")).unwrap();
-        let [kp, kv, n] = [p.free[0], p.free[1], p.free[2]];
+        let p = Problem::new(&spec("kp:1000:100000,kv:0:2,slopen:0:8,hblend", "reach")).unwrap();
+        let [kp, kv, n, blend] = [p.free[0], p.free[1], p.free[2], p.free[3]];
+        assert_eq!((blend.from_unit(0.4), blend.from_unit(0.6)), (0.0, 1.0));
         assert_eq!(kp.scale, Scale::Log);
         assert_eq!(kp.from_unit(0.5), 10000.0);
         assert_eq!(kp.from_unit(1.0), 100000.0);
@@ -341,7 +372,6 @@ mod tests {
             ("zz", "reach", "unknown key 'zz'"),
             ("vdes", "reach", "vdes cannot be tuned"),
             ("amp", "reach", "terrain"),
-            ("hblend", "reach", "on/off"),
             ("swing", "reach", "choice"),
             ("until", "reach", "stop time"),
             ("q0", "reach", "initial state"),
@@ -350,10 +380,11 @@ mod tests {
             ("kv:0:20", "reach", "out of range"),
             ("kv:2:1", "reach", "empty range"),
             ("kv:0:1:log", "reach", "LO > 0"),
-            ("kv:1:2", "reach", "outside the bounds"),
             ("kv,kv", "reach", "given twice"),
         ] {
-            let e = Problem::new(&spec(free, objective)).unwrap_err().to_string();
+            let e = Problem::new(&spec(free, objective))
+                .unwrap_err()
+                .to_string();
             assert!(e.contains(needle), "{free}: '{needle}' not in '{e}'");
             assert!(!e.contains('\n'));
         }
@@ -362,7 +393,10 @@ mod tests {
         assert!(Problem::new(&s).unwrap_err().to_string().contains("budget"));
         s.budget = 3;
         s.free.clear();
-        assert!(Problem::new(&s).unwrap_err().to_string().contains("no free"));
+        assert!(Problem::new(&s)
+            .unwrap_err()
+            .to_string()
+            .contains("no free"));
         assert!(Problem::new(&spec("kv", "nope")).is_err());
     }
 

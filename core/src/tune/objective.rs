@@ -28,11 +28,26 @@ use serde::{Deserialize, Serialize};
 
 /// The named objectives and what each asks.
 pub const OBJECTIVES: &[(&str, &str)] = &[
-    ("reach", "the README's reach targets: roughness, random steps, slopes, speeds, friction"),
-    ("rough", "rough ground: eq. 25 up to 4 cm peak-to-peak and 4-cm random steps"),
-    ("speed-range", "the desired MSM speed held from 0.3 to 1.3 m/s, flat and rough"),
-    ("push", "the smallest push survived over the phases of a step, up to 1.2 N·s/kg"),
-    ("efficiency", "mechanical cost of transport at 0.7 m/s, walking required"),
+    (
+        "reach",
+        "the README's reach targets: roughness, random steps, slopes, speeds, friction",
+    ),
+    (
+        "rough",
+        "rough ground: eq. 25 up to 4 cm peak-to-peak and 4-cm random steps",
+    ),
+    (
+        "speed-range",
+        "the desired MSM speed held from 0.3 to 1.3 m/s, flat and rough",
+    ),
+    (
+        "push",
+        "the smallest push survived over the phases of a step, up to 1.2 N·s/kg",
+    ),
+    (
+        "efficiency",
+        "mechanical cost of transport at 0.7 m/s, walking required",
+    ),
 ];
 
 /// Which part of an objective.
@@ -155,54 +170,68 @@ impl Objective {
     /// objective's).
     pub fn new(text: &str, start: &Preset, duration: Option<f64>) -> Result<Self, Error> {
         let text = text.trim();
-        let (grading, d, tolerance, train, heldout) = if let Some(map) =
-            text.strip_prefix(MAP_PREFIX)
-        {
-            map_cases(map, start)?
-        } else {
-            let (g, d, tr, ho) = match text {
-                "reach" => (Grading::Walks, DEFAULT_DURATION_S, reach_cases(REACH_TRAIN)?, reach_cases(REACH_HELDOUT)?),
-                "rough" => {
-                    let (tr, ho) = rough_cases();
-                    (Grading::Walks, DEFAULT_DURATION_S, tr, ho)
-                }
-                "speed-range" => {
-                    let (tr, ho) = speed_cases();
-                    (Grading::Walks, DEFAULT_DURATION_S, tr, ho)
-                }
-                "push" => (Grading::Push, PUSH_WALK_S, push_cases("flat", 4.0), push_cases("eq25", 4.06)),
-                "efficiency" => (
-                    Grading::Efficiency,
-                    DEFAULT_DURATION_S,
-                    vec![Case::new("flat v=0.7", &sets(&["terrain=flat", "vdes=0.7"]))],
-                    vec![
-                        Case::new("paper terrain v=0.7", &sets(&["terrain=eq25", "vdes=0.7"])),
-                        Case::new(
-                            "steps 1 cm seed=1 v=0.7",
-                            &sets(&["terrain=steps", "steph=0.01", "seed=1", "vdes=0.7"]),
-                        ),
-                    ],
-                ),
-                other => {
-                    let names: Vec<&str> = OBJECTIVES.iter().map(|(n, _)| *n).collect();
-                    return Err(tune_err(
-                        "objective",
-                        format!(
-                            "unknown objective '{}' (allowed: {}, map=<map text>)",
-                            short(other),
-                            names.join(", ")
-                        ),
-                    ));
-                }
+        let (grading, d, tolerance, train, heldout) =
+            if let Some(map) = text.strip_prefix(MAP_PREFIX) {
+                map_cases(map, start)?
+            } else {
+                let (g, d, tr, ho) = match text {
+                    "reach" => (
+                        Grading::Walks,
+                        DEFAULT_DURATION_S,
+                        reach_cases(REACH_TRAIN)?,
+                        reach_cases(REACH_HELDOUT)?,
+                    ),
+                    "rough" => {
+                        let (tr, ho) = rough_cases();
+                        (Grading::Walks, DEFAULT_DURATION_S, tr, ho)
+                    }
+                    "speed-range" => {
+                        let (tr, ho) = speed_cases();
+                        (Grading::Walks, DEFAULT_DURATION_S, tr, ho)
+                    }
+                    "push" => (
+                        Grading::Push,
+                        PUSH_WALK_S,
+                        push_cases("flat", 4.0),
+                        push_cases("eq25", 4.06),
+                    ),
+                    "efficiency" => (
+                        Grading::Efficiency,
+                        DEFAULT_DURATION_S,
+                        vec![Case::new(
+                            "flat v=0.7",
+                            &sets(&["terrain=flat", "vdes=0.7"]),
+                        )],
+                        vec![
+                            Case::new("paper terrain v=0.7", &sets(&["terrain=eq25", "vdes=0.7"])),
+                            Case::new(
+                                "steps 1 cm seed=1 v=0.7",
+                                &sets(&["terrain=steps", "steph=0.01", "seed=1", "vdes=0.7"]),
+                            ),
+                        ],
+                    ),
+                    other => {
+                        let names: Vec<&str> = OBJECTIVES.iter().map(|(n, _)| *n).collect();
+                        return Err(tune_err(
+                            "objective",
+                            format!(
+                                "unknown objective '{}' (allowed: {}, map=<map text>)",
+                                short(other),
+                                names.join(", ")
+                            ),
+                        ));
+                    }
+                };
+                (g, d, REACH_MSM_TOLERANCE, tr, ho)
             };
-            (g, d, REACH_MSM_TOLERANCE, tr, ho)
-        };
         let duration = duration.unwrap_or(d);
         crate::run::duration(start, Some(duration))?;
         if grading == Grading::Push && duration <= 4.5 {
             return Err(tune_err(
                 "duration",
-                format!("{duration} s: the push objective's pushes come at 4 s; give more than 4.5 s"),
+                format!(
+                    "{duration} s: the push objective's pushes come at 4 s; give more than 4.5 s"
+                ),
             ));
         }
         Ok(Self {
@@ -263,8 +292,13 @@ impl Objective {
         };
         match super::walk_scenario(&p, self.duration) {
             Ok(s) => {
-                let mut r =
-                    ScenarioResult::of(&case.name, &s, self.duration, p.control.v_des, self.tolerance);
+                let mut r = ScenarioResult::of(
+                    &case.name,
+                    &s,
+                    self.duration,
+                    p.control.v_des,
+                    self.tolerance,
+                );
                 match (self.grading, case.push) {
                     (Grading::Efficiency, _) => r.score = efficiency_grade(r.score, r.cot_mech),
                     (Grading::Push, Some(push)) => {
@@ -309,7 +343,11 @@ impl Objective {
                     .fold(1.0, f64::min)
             }
         };
-        Some(if s.is_finite() { s.clamp(0.0, 1.0) } else { 0.0 })
+        Some(if s.is_finite() {
+            s.clamp(0.0, 1.0)
+        } else {
+            0.0
+        })
     }
 }
 
@@ -319,7 +357,15 @@ fn sets(v: &[&str]) -> Vec<String> {
 
 /// The reach objective's training cases, by target and name in [`reach`]'s grids.
 const REACH_TRAIN: &[(&str, &[&str])] = &[
-    ("rough", &["eq25 A=0.02 w=5", "eq25 A=0.02 w=10", "eq25 A=0.02 w=15", "eq25 A=0.02 w=30"]),
+    (
+        "rough",
+        &[
+            "eq25 A=0.02 w=5",
+            "eq25 A=0.02 w=10",
+            "eq25 A=0.02 w=15",
+            "eq25 A=0.02 w=30",
+        ],
+    ),
     (
         "steps",
         &[
@@ -341,14 +387,35 @@ const REACH_TRAIN: &[(&str, &[&str])] = &[
             "incline -0.05 + eq25 A=0.01 w=15",
         ],
     ),
-    ("speed", &["flat v=0.3", "paper v=0.3", "flat v=1", "paper v=1.1", "flat v=1.3", "paper v=1.3"]),
-    ("friction", &["flat mu=0.25", "paper mu=0.25", "paper mu=0.8"]),
+    (
+        "speed",
+        &[
+            "flat v=0.3",
+            "paper v=0.3",
+            "flat v=1",
+            "paper v=1.1",
+            "flat v=1.3",
+            "paper v=1.3",
+        ],
+    ),
+    (
+        "friction",
+        &["flat mu=0.25", "paper mu=0.25", "paper mu=0.8"],
+    ),
 ];
 
 /// The reach objective's held-out cases: the same grids, other frequencies, seeds, slopes,
 /// speeds and friction.
 const REACH_HELDOUT: &[(&str, &[&str])] = &[
-    ("rough", &["eq25 A=0.02 w=7.5", "eq25 A=0.02 w=20", "eq25 A=0.015 w=12.5", "eq25 A=0.02 w=25"]),
+    (
+        "rough",
+        &[
+            "eq25 A=0.02 w=7.5",
+            "eq25 A=0.02 w=20",
+            "eq25 A=0.015 w=12.5",
+            "eq25 A=0.02 w=25",
+        ],
+    ),
     (
         "steps",
         &[
@@ -370,7 +437,17 @@ const REACH_HELDOUT: &[(&str, &[&str])] = &[
             "incline 0.05 + eq25 A=0.01 w=15",
         ],
     ),
-    ("speed", &["flat v=0.4", "paper v=0.4", "flat v=0.9", "paper v=1", "flat v=1.2", "paper v=1.2"]),
+    (
+        "speed",
+        &[
+            "flat v=0.4",
+            "paper v=0.4",
+            "flat v=0.9",
+            "paper v=1",
+            "flat v=1.2",
+            "paper v=1.2",
+        ],
+    ),
     ("friction", &["flat mu=0.3", "paper mu=0.3", "paper mu=0.7"]),
 ];
 
@@ -378,9 +455,10 @@ fn reach_cases(pick: &[(&str, &[&str])]) -> Result<Vec<Case>, Error> {
     let targets = reach();
     let mut out = Vec::new();
     for (t, names) in pick {
-        let target = targets.iter().find(|x| x.name == *t).ok_or_else(|| {
-            tune_err("objective", format!("reach has no target '{t}'"))
-        })?;
+        let target = targets
+            .iter()
+            .find(|x| x.name == *t)
+            .ok_or_else(|| tune_err("objective", format!("reach has no target '{t}'")))?;
         for n in *names {
             let c = target.cases.iter().find(|c| c.name == *n).ok_or_else(|| {
                 tune_err("objective", format!("reach target {t} has no case '{n}'"))
@@ -397,13 +475,24 @@ fn rough_cases() -> (Vec<Case>, Vec<Case>) {
     let targets = reach();
     let (mut train, mut held) = (Vec::new(), Vec::new());
     let rough = targets.iter().find(|t| t.name == "rough").map(|t| &t.cases);
-    let eq25 = rough.into_iter().flatten().filter(|c| !c.name.contains("A=0.01 "));
+    let eq25 = rough
+        .into_iter()
+        .flatten()
+        .filter(|c| !c.name.contains("A=0.01 "));
     for (i, c) in eq25.enumerate() {
         let case = Case::new(format!("rough: {}", c.name), &c.sets);
-        if i % 2 == 0 { train.push(case) } else { held.push(case) }
+        if i % 2 == 0 {
+            train.push(case)
+        } else {
+            held.push(case)
+        }
     }
     let steps = targets.iter().find(|t| t.name == "steps").map(|t| &t.cases);
-    for c in steps.into_iter().flatten().filter(|c| c.name.contains("h=0.04 ")) {
+    for c in steps
+        .into_iter()
+        .flatten()
+        .filter(|c| c.name.contains("h=0.04 "))
+    {
         let case = Case::new(format!("steps: {}", c.name), &c.sets);
         if c.name.ends_with("seed=1") || c.name.ends_with("seed=2") {
             train.push(case);
@@ -421,7 +510,11 @@ fn speed_cases() -> (Vec<Case>, Vec<Case>) {
         for (i, c) in t.cases.iter().enumerate() {
             let case = Case::new(format!("speed: {}", c.name), &c.sets);
             // Two grounds per speed: cases 0-1 are 0.3 m/s, 2-3 are 0.4 m/s, …
-            if (i / 2) % 2 == 0 { train.push(case) } else { held.push(case) }
+            if (i / 2) % 2 == 0 {
+                train.push(case)
+            } else {
+                held.push(case)
+            }
         }
     }
     (train, held)
@@ -472,7 +565,13 @@ fn map_cases(
     } else {
         sweep_cases(&Sweep::new(&held_def)?, "held-out")?
     };
-    Ok((Grading::Walks, sweep.duration(), sweep.tolerance(), train, heldout))
+    Ok((
+        Grading::Walks,
+        sweep.duration(),
+        sweep.tolerance(),
+        train,
+        heldout,
+    ))
 }
 
 /// The held-out grid of a map: each range axis at the midpoints of its values (geometric for
@@ -512,7 +611,9 @@ fn heldout_def(sweep: &Sweep, def: &SweepDef) -> SweepDef {
         };
         let top = given.iter().copied().max().unwrap_or(0);
         h.seeds = Some(SeedsDef::List(
-            (1..=given.len() as u64).map(|i| top.saturating_add(i)).collect(),
+            (1..=given.len() as u64)
+                .map(|i| top.saturating_add(i))
+                .collect(),
         ));
     }
     h
@@ -547,7 +648,12 @@ fn sweep_ties(sweep: &Sweep) -> Result<Vec<(&'static str, &'static str)>, Error>
         .definition()
         .ties
         .iter()
-        .map(|t| Ok((param_or_err(t.key.trim())?.key, param_or_err(t.to.trim())?.key)))
+        .map(|t| {
+            Ok((
+                param_or_err(t.key.trim())?.key,
+                param_or_err(t.to.trim())?.key,
+            ))
+        })
         .collect()
 }
 
@@ -564,23 +670,46 @@ mod tests {
             let (tr, ho) = (o.cases(Split::Train), o.cases(Split::Heldout));
             assert!(!tr.is_empty() && !ho.is_empty(), "{name}");
             for c in tr {
-                assert!(ho.iter().all(|h| h.sets != c.sets || h.push != c.push), "{name}: {} in both", c.name);
-                c.preset(&paper).unwrap_or_else(|e| panic!("{name}: {}: {e}", c.name));
+                assert!(
+                    ho.iter().all(|h| h.sets != c.sets || h.push != c.push),
+                    "{name}: {} in both",
+                    c.name
+                );
+                c.preset(&paper)
+                    .unwrap_or_else(|e| panic!("{name}: {}: {e}", c.name));
             }
         }
-        assert_eq!(Objective::new("reach", &paper, None).unwrap().cases(Split::Train).len(), 24);
-        assert!(Objective::new("nope", &paper, None).unwrap_err().to_string().contains("unknown objective"));
+        assert_eq!(
+            Objective::new("reach", &paper, None)
+                .unwrap()
+                .cases(Split::Train)
+                .len(),
+            24
+        );
+        assert!(Objective::new("nope", &paper, None)
+            .unwrap_err()
+            .to_string()
+            .contains("unknown objective"));
     }
 
     #[test]
     fn a_map_objective_holds_out_the_cells_between_and_other_seeds() {
         let paper = builtin("paper").unwrap();
-        let o = Objective::new("map=amp=0:0.02:3;terrain=eq25,steps;seeds=2;duration=1", &paper, None).unwrap();
+        let o = Objective::new(
+            "map=amp=0:0.02:3;terrain=eq25,steps;seeds=2;duration=1",
+            &paper,
+            None,
+        )
+        .unwrap();
         // 3 × (1 eq25 run + 2 seeded steps runs).
         assert_eq!(o.cases(Split::Train).len(), 9);
         let h = o.cases(Split::Heldout);
         assert_eq!(h.len(), 2 * 3);
-        assert!(h[0].sets.contains(&"amp=0.005".to_string()), "{:?}", h[0].sets);
+        assert!(
+            h[0].sets.contains(&"amp=0.005".to_string()),
+            "{:?}",
+            h[0].sets
+        );
         assert!(h.iter().any(|c| c.sets.contains(&"seed=3".to_string())));
         assert_eq!(o.duration(), 1.0);
         assert!(o.keys().contains(&"amp".to_string()));

@@ -380,7 +380,12 @@ impl Search {
         values: Option<Vec<f64>>,
     ) -> Result<Candidate, Error> {
         let values = values.unwrap_or_else(|| {
-            problem.free.iter().zip(&u).map(|(f, u)| f.from_unit(*u)).collect()
+            problem
+                .free
+                .iter()
+                .zip(&u)
+                .map(|(f, u)| f.from_unit(*u))
+                .collect()
         });
         let link = fragment(&problem.preset(&values)?);
         let c = Candidate {
@@ -446,7 +451,10 @@ impl Search {
             }
             Phase::Final => {
                 let e = &evals[0];
-                let b = self.best.as_mut().ok_or_else(|| bad("no best to check".into()))?;
+                let b = self
+                    .best
+                    .as_mut()
+                    .ok_or_else(|| bad("no best to check".into()))?;
                 if e.score.to_bits() != b.score.to_bits() {
                     return Err(bad(format!(
                         "the best's check scored {} where it had scored {}: the evaluations are not reproducible",
@@ -460,7 +468,10 @@ impl Search {
         }
         if matches!(self.phase, Phase::Search) || evals[0].kind == CandidateKind::Start {
             let mean = evals.iter().map(|e| e.score).sum::<f64>() / evals.len() as f64;
-            let top = evals.iter().map(|e| e.score).fold(f64::NEG_INFINITY, f64::max);
+            let top = evals
+                .iter()
+                .map(|e| e.score)
+                .fold(f64::NEG_INFINITY, f64::max);
             self.history.push(GenerationStat {
                 generation: evals[0].generation,
                 evaluations: self.evaluated,

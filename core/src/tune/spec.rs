@@ -210,17 +210,13 @@ impl Spec {
             if part.is_empty() {
                 continue;
             }
-            let (k, v) = part.split_once('=').ok_or_else(|| {
-                tune_err(
-                    "tune",
-                    format!("'{}' is not NAME=VALUE", short(part)),
-                )
-            })?;
+            let (k, v) = part
+                .split_once('=')
+                .ok_or_else(|| tune_err("tune", format!("'{}' is not NAME=VALUE", short(part))))?;
             let (k, v) = (k.trim(), v.trim());
             let int = |what: &str| {
-                v.parse::<u64>().map_err(|_| {
-                    tune_err(what, format!("'{}' is not a whole number", short(v)))
-                })
+                v.parse::<u64>()
+                    .map_err(|_| tune_err(what, format!("'{}' is not a whole number", short(v))))
             };
             let num = |what: &str| {
                 v.parse::<f64>()
@@ -330,7 +326,10 @@ mod tests {
             ("free=kv:a:2;budget=3;objective=reach", "not a number"),
             ("free=kv;budget=-1;objective=reach", "whole number"),
             ("free=kv;budget=1;objective=reach;zz=1", "unknown part"),
-            ("free=kv;budget=1;method=bo;objective=reach", "unknown method"),
+            (
+                "free=kv;budget=1;method=bo;objective=reach",
+                "unknown method",
+            ),
         ] {
             let e = Spec::parse(bad, "paper").unwrap_err().to_string();
             assert!(e.contains(needle), "{bad}: {e}");
