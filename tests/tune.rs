@@ -11,7 +11,7 @@ fn tmp(name: &str) -> PathBuf {
     common::tmp("tune-test", name)
 }
 
-/// A small tune: two gains, a map of two speeds (held out: the speed between), walks of 1.5 s,
+/// A small tune: two gains, a map of two speeds (held out: the speed between), walks of 4 s,
 /// 10 evaluations in generations of 4 (the last cut to 2).
 const TUNE: &[&str] = &[
     "--preset",
@@ -19,9 +19,9 @@ const TUNE: &[&str] = &[
     "--free",
     "kv:0.3:2,h1:0.05:0.2",
     "--objective",
-    "map=vdes=0.5:0.9:2",
+    "map=vdes=0.4:1.2:2;terrain=steps;seeds=1",
     "--duration",
-    "1.5",
+    "4",
     "--budget",
     "10",
     "--popsize",
@@ -91,9 +91,9 @@ fn a_tune_writes_its_files_the_same_for_any_jobs_and_its_best_link_scores_the_sa
         "--preset",
         link,
         "--objective",
-        "map=vdes=0.5:0.9:2",
+        "map=vdes=0.4:1.2:2;terrain=steps;seeds=1",
         "--duration",
-        "1.5",
+        "4",
     ]);
     assert_eq!(code, 0, "{err}");
     let s = json(&out);

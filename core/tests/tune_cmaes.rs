@@ -11,6 +11,9 @@ const N: usize = 10;
 const TARGET: f64 = 1e-8;
 const MAX_EVALS: usize = 100_000;
 
+/// A test function.
+type TestFn = fn(&[f64]) -> f64;
+
 fn sphere(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum()
 }
@@ -33,7 +36,7 @@ fn rosenbrock(x: &[f64]) -> f64 {
 }
 
 /// Evaluations to f < 1e-8, or None after [`MAX_EVALS`].
-fn evaluations(f: fn(&[f64]) -> f64, x0: f64, seed: u64) -> Option<usize> {
+fn evaluations(f: TestFn, x0: f64, seed: u64) -> Option<usize> {
     let lambda = default_population(N);
     let mut es = CmaEs::new(vec![x0; N], 0.5, lambda, seed);
     let mut evals = 0;
@@ -55,7 +58,7 @@ fn evaluations_to_1e_8_lie_within_pycmas_spread() {
         serde_json::from_str(include_str!("fixtures/pycma.json")).expect("the fixture is JSON");
     assert_eq!(fixture["dimension"], N);
     assert_eq!(fixture["popsize"], default_population(N));
-    let cases: [(&str, fn(&[f64]) -> f64); 3] = [
+    let cases: [(&str, TestFn); 3] = [
         ("sphere", sphere),
         ("ellipsoid", ellipsoid),
         ("rosenbrock", rosenbrock),

@@ -24,12 +24,12 @@ import ray  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 # Two gains, a map of two speeds on random steps with a seed (held out: the speed between and
-# another seed), 1.5-s walks, 10 evaluations in generations of 4.
+# another seed), 4-s walks, 10 evaluations in generations of 4.
 TUNE = [
     "--preset", "paper",
     "--free", "kv:0.3:2,h1:0.05:0.2",
     "--objective", "map=vdes=0.5:0.9:2;terrain=steps;seeds=1",
-    "--duration", "1.5",
+    "--duration", "4",
     "--budget", "10",
     "--popsize", "4",
     "--seed", "7",

@@ -527,7 +527,7 @@ mod tests {
     #[test]
     fn a_small_search_runs_resumes_and_replays_its_best() {
         let spec = Spec::parse(
-            "free=kv:0.5:2,h1:0.05:0.2;budget=6;seed=3;popsize=4;objective=map=vdes=0.5:0.9:2;duration=1.5",
+            "free=kv:0.5:2,h1:0.05:0.2;budget=6;seed=3;popsize=4;objective=map=vdes=0.5:0.9:2;duration=4",
             "paper",
         )
         .unwrap();
