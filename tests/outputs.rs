@@ -23,6 +23,7 @@ fn keys(v: &serde_json::Value) -> BTreeSet<String> {
 /// Every key of the summary since the first release (old names of renamed keys included).
 const SUMMARY: &[&str] = &[
     "alpha_saturated_steps",
+    "cot_mech",
     "distance_m",
     "duration_s",
     "fall_reason",

@@ -137,6 +137,8 @@ export interface Biped {
   job_pool(): PoolStats | null;
   /** The renderer for the next load ('webgpu', 'webgl2', 'auto'); reloads. "" or why not. */
   renderer(name: string): string;
+  /** The renderer the page chose at start and why, or null before it chose. */
+  renderer_choice(): { webgpu: boolean; reason: string } | null;
   /** Starts the push test with options (JSON or an object; any of biped push-recovery's). */
   push_test(options?: string | object): string;
   /** The push test's state. */

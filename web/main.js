@@ -39,6 +39,7 @@ function message(e) {
 
 let handle = null;
 let started = false;
+let rendererChoice = null;
 let failure = null;
 let pool = null;
 
@@ -154,6 +155,8 @@ window.biped = {
    * storage; ?renderer= in the address wins). Reloads the page with the same link.
    */
   renderer: (name) => setRenderer(String(name)),
+  /** The renderer the page chose at start and why ({webgpu, reason}), or null before it chose. */
+  renderer_choice: () => rendererChoice,
   /** Starts the push test (biped push-recovery) on the preset shown, in the map's workers;
    * options as JSON or an object ({phases, duration_s, tolerance_mps, settle_steps,
    * walk_after_s, settled_window_s, resolution_ns}, all optional); "" or why not. */
@@ -340,6 +343,7 @@ async function main() {
   watchPanics();
   try {
     const { webgpu, reason } = await chooseRenderer();
+    rendererChoice = { webgpu, reason };
     if (!webgpu) prepareWebGl2(canvas);
     await handle.start(canvas, webgpu, reason);
   } catch (e) {

@@ -8,7 +8,7 @@
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
 //! `error` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
 //! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
-//! `sweep`, `timeline` → `analysis` → `jobs`.
+//! `sweep`, `timeline` → `analysis` → `tune` → `jobs`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -31,6 +31,7 @@ pub mod sweep;
 pub mod terrain;
 pub mod timeline;
 pub mod trace;
+pub mod tune;
 pub mod walk;
 
 pub use error::Error;

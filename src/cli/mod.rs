@@ -1,6 +1,7 @@
 //! The `biped` command line: `model` (cross-check the dynamics), `run` (a walk, its summary,
 //! trace and figures), `link` (a share link), `params` and `sweep` (robustness maps), and the
-//! analyses `push-recovery`, `stability` and `ground`.
+//! analyses `push-recovery`, `stability` and `ground`, and the auto-tune `tune` with its
+//! `score`.
 //!
 //! Errors never panic: every failure is reported as one line on stderr with exit code 2
 //! ([`CliError`]); a closed stdout ends a command quietly (exit 141, as a Unix tool killed by
@@ -17,9 +18,11 @@ pub mod params_cmd;
 mod preset_arg;
 mod push_cmd;
 mod run_cmd;
+mod score_cmd;
 mod stability_cmd;
 mod sweep_cmd;
 mod sweep_files;
+mod tune_cmd;
 
 pub use error::{CliError, ShardProblem};
 
@@ -60,6 +63,11 @@ enum Command {
     /// The ground behind section 4's "< 2000 N": the whole table over K_n × D_n with each
     /// ground's static penetration, damping ratio and landing restitution.
     Ground(ground_cmd::GroundArgs),
+    /// Auto-tune: CMA-ES over free parameters for an objective (all cores, or step by step
+    /// from a state file for a cluster engine: init, ask, eval, tell).
+    Tune(tune_cmd::TuneArgs),
+    /// An auto-tune objective's score of one preset, with its held-out split.
+    Score(score_cmd::ScoreArgs),
 }
 
 /// Prints an analysis command's one JSON object: `json` with the files it wrote (when it wrote
@@ -171,6 +179,8 @@ pub fn main() -> i32 {
         Command::PushRecovery(a) => push_cmd::run(a),
         Command::Stability(a) => stability_cmd::run(a),
         Command::Ground(a) => ground_cmd::run(a),
+        Command::Tune(a) => tune_cmd::run(a),
+        Command::Score(a) => score_cmd::run(a),
     };
     match result {
         Ok(()) => 0,

@@ -49,6 +49,22 @@ async function ready(page, backend) {
   await assertBackend(page, backend);
 }
 
+/**
+ * Opens the app at HASH and runs BODY with it; the page's context is closed whatever happens (a
+ * context left open by a failed test would starve the next one of SwiftShader's GPU process).
+ * @param {import('playwright-core').Browser} browser
+ * @param {string} hash
+ * @param {(app: {page: import('playwright-core').Page, context: import('playwright-core').BrowserContext, errors: string[]}) => Promise<void>} body
+ */
+async function withApp(browser, hash, body) {
+  const app = await openApp(browser, server.url, hash);
+  try {
+    await body(app);
+  } finally {
+    await app.context.close();
+  }
+}
+
 /** @param {import('playwright-core').Page} page @param {number} t */
 const untilTime = (page, t) => waitFor(page, (x) => JSON.parse(window.biped.state()).time_s >= x, t, `t ≥ ${t} s`);
 
@@ -76,7 +92,7 @@ for (const backend of BACKENDS) {
     });
 
     test('an edit is the run\'s value: applied now, kept from t = 0 on Reset, key=value in the link; at t = 0 no pin, no stop', { timeout: T_TEST }, async () => {
-      const { page, context, errors } = await openApp(browser, server.url, 'v=1&preset=paper');
+      await withApp(browser, 'v=1&preset=paper', async ({ page, errors }) => {
       await ready(page, backend);
       await untilTime(page, 1.5);
       assert.equal(await page.evaluate(() => window.biped.set('kv', '2.48')), '');
@@ -110,11 +126,11 @@ for (const backend of BACKENDS) {
       const cli = cliRun(s.preset, ['--duration', String(s.time_s)]);
       assert.equal(s.trace_hash, cli.trace_hash, `the link ${s.preset} replays the walk`);
       assert.deepEqual(errors, []);
-      await context.close();
+      });
     });
 
     test('a 20-frame slider drag is one history entry and no event; with recording on, one event', { timeout: T_TEST }, async () => {
-      const { page, context, errors } = await openApp(browser, server.url, 'v=1&preset=paper');
+      await withApp(browser, 'v=1&preset=paper', async ({ page, errors }) => {
       await ready(page, backend);
       await untilTime(page, 1.0);
       await sleep(SETTLE_MS);
@@ -147,11 +163,11 @@ for (const backend of BACKENDS) {
       assert.equal(s.events.length, 1, `recording: one event per drag, got ${JSON.stringify(s.events)}`);
       assert.equal(s.playing, true, 'the walk plays on after the drag');
       assert.deepEqual(errors, []);
-      await context.close();
+      });
     });
 
     test('A and B over the same window; fork and pin state cleared on open, preset change and Unpin', { timeout: T_TEST }, async () => {
-      const { page, context, errors } = await openApp(browser, server.url, 'v=1&preset=flat');
+      await withApp(browser, 'v=1&preset=flat', async ({ page, errors }) => {
       await ready(page, backend);
       await page.evaluate(() => window.biped.speed(4));
       await untilTime(page, 2.0);
@@ -180,11 +196,11 @@ for (const backend of BACKENDS) {
       assert.equal(o.forked_at_s, null, 'open clears the fork');
       assert.equal(o.pinned, null);
       assert.deepEqual(errors, []);
-      await context.close();
+      });
     });
 
     test('the layout stays put with a pinned table, an open map and a long preset name; banners stay above windows', { timeout: T_TEST }, async () => {
-      const { page, context, errors } = await openApp(browser, server.url, 'v=1&preset=paper');
+      await withApp(browser, 'v=1&preset=paper', async ({ page, errors }) => {
       await ready(page, backend);
       await untilTime(page, 1.0);
       const base = await appLayout(page);
@@ -201,7 +217,7 @@ for (const backend of BACKENDS) {
       const long = await appLayout(page);
       assert.equal(long.regions.toolbar.h, base.regions.toolbar.h, 'a long preset name wrapped the toolbar');
       // A walk that falls, with the map open over the scene: the banner is drawn above it.
-      await page.evaluate(() => window.biped.open('v=1&preset=paper&tordes=0.45&map=amp=0,0.01;duration=1'));
+      await page.evaluate(() => window.biped.open('v=1&preset=flat&e=0.5:push=-200,0,0.1&map=amp=0,0.01;duration=1'));
       await waitFor(page, () => JSON.parse(window.biped.state()).fell === true, null, 'the fall');
       await waitFor(page, () => Boolean(window.biped.layout().regions['fall banner']), null, 'the fall banner');
       const lay = await appLayout(page);
@@ -220,11 +236,11 @@ for (const backend of BACKENDS) {
         assert.ok(img.data[i] > 200 && img.data[i + 1] < 240, `banner fill at its top: rgb(${img.data[i]}, ${img.data[i + 1]}, ${img.data[i + 2]})`);
       }
       assert.deepEqual(errors, []);
-      await context.close();
+      });
     });
 
     test('the run library survives a reload; a 100-kB link\'s notice fits with Dismiss in view', { timeout: T_TEST }, async () => {
-      const { page, context, errors } = await openApp(browser, server.url, 'v=1&preset=flat');
+      await withApp(browser, 'v=1&preset=flat', async ({ page, errors }) => {
       await ready(page, backend);
       await page.evaluate(() => window.biped.speed(4));
       await untilTime(page, 1.0);
@@ -255,19 +271,32 @@ for (const backend of BACKENDS) {
       assert.ok(s.notices.length > 0);
       fs.writeFileSync(path.join(ARTIFACTS, `loop-${backend}-notice.png`), await page.screenshot());
       assert.deepEqual(errors, []);
-      await context.close();
+      });
     });
 
     test('the renderer is the one asked for and says why; on its own the app picks WebGL2 on a software WebGPU adapter', { timeout: T_TEST }, async () => {
+      // As asked (openApp adds ?renderer=): the state names it and why.
+      const asked = await openApp(browser, server.url, 'v=1&preset=paper');
+      try {
+        await ready(asked.page, backend);
+        assert.match((await appState(asked.page)).backend_reason, /as asked/);
+      } finally {
+        await asked.context.close();
+      }
+      // Unasked: SwiftShader's WebGPU adapter is a software one, so the page picks WebGL2 (this
+      // browser's flags are WebGPU's, so only the choice is checked, not a WebGL2 frame).
       const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-      const page = await context.newPage();
-      await page.goto(`${server.url}#v=1&preset=paper`, { waitUntil: 'load' });
-      await waitFor(page, () => window.biped.ready() || window.biped.failure() !== null, null, 'the first frame', T_READY);
-      const s = await appState(page);
-      assert.equal(s.backend, 'webgl2', `without ?renderer= on SwiftShader: ${s.backend} (${s.backend_reason})`);
-      assert.ok(s.backend_reason.length > 0);
-      if (backend === 'webgpu') assert.match(s.backend_reason, /software WebGPU adapter/, s.backend_reason);
-      await context.close();
+      try {
+        const page = await context.newPage();
+        await page.goto(`${server.url}#v=1&preset=paper`, { waitUntil: 'load' });
+        await waitFor(page, () => window.biped.renderer_choice() !== null, null, 'the renderer choice', T_READY);
+        const choice = await page.evaluate(() => window.biped.renderer_choice());
+        assert.equal(choice.webgpu, false, `without ?renderer= on SwiftShader: ${JSON.stringify(choice)}`);
+        if (backend === 'webgpu') assert.match(choice.reason, /software WebGPU adapter/, choice.reason);
+        else assert.match(choice.reason, /no WebGPU adapter/, choice.reason);
+      } finally {
+        await context.close();
+      }
     });
   });
 }

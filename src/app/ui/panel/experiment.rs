@@ -76,28 +76,31 @@ pub fn experiment_ui(ui: &mut egui::Ui, d: &mut Driver) -> Option<String> {
             {
                 d.set_record_events(record);
             }
-            if d.scrubbed() {
+            // One row whatever the state (a fork to arm only at a past time, a note of a live
+            // edit): the panel below never moves.
+            ui.horizontal(|ui| {
                 let mut armed = d.fork_armed();
-                if ui
-                    .toggle_value(&mut armed, "Fork here")
-                    .on_hover_text(
-                        "The next edit at this time is an event of a new run B that goes on from \
-                         here; the run so far is kept as A.",
+                let r = ui.add_enabled_ui(d.scrubbed(), |ui| {
+                    ui.toggle_value(&mut armed, "Fork here").on_hover_text(
+                        "At a past time: the next edit there is an event of a new run B that \
+                         goes on from there; the run so far is kept as A.",
                     )
-                    .changed()
-                {
+                });
+                if r.inner.changed() {
                     d.arm_fork(armed);
                 }
-            }
-            if d.live_edited() {
-                ui.label(
-                    RichText::new(
-                        "The walk took a live edit: its link starts with the new value, so \
-                         Reset (R) replays the link from t = 0.",
-                    )
-                    .small(),
-                );
-            }
+                let note = if d.live_edited() {
+                    "live edit: Reset (R) replays the link from t = 0"
+                } else {
+                    "\u{a0}"
+                };
+                ui.add(egui::Label::new(RichText::new(note).small()).truncate())
+                    .on_hover_text(
+                        "A live edit changes the run's own value: the walk goes on with it now, \
+                         and the link starts with it, so the walk shown and its link differ until \
+                         the next reset.",
+                    );
+            });
             let n = d.events().len();
             ui.horizontal(|ui| {
                 ui.label(format!("{n} event{}", if n == 1 { "" } else { "s" }));
