@@ -6,7 +6,7 @@
 //! No I/O, no UI, no threads, no platform-dependent floating point: every transcendental
 //! function comes from `libm`, so the same inputs give the same bits natively and in
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
-//! `error` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
+//! `error` → `model` → `dynamics`, `mjcf` → `terrain` → `contact` → `sim` → `control` → `sample` →
 //! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
 //! `sweep`, `timeline` → `analysis`.
 #![forbid(unsafe_code)]
@@ -20,6 +20,7 @@ pub mod dynamics;
 pub mod error;
 pub mod events;
 pub mod metrics;
+pub mod mjcf;
 pub mod model;
 pub mod preset;
 pub mod run;

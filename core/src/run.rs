@@ -9,7 +9,7 @@ use crate::metrics::{StepRecord, Summary};
 use crate::preset::registry::MAX_DURATION_S;
 use crate::preset::{apply_set, builtin_or_err, param, parse_link, Preset};
 use crate::sample::Sample;
-use crate::walk::Walker;
+use crate::walk::{Actuation, Walker};
 use std::sync::Arc;
 
 /// The length of a run when neither the caller nor the link's stop time gives one, s (the
@@ -188,6 +188,12 @@ impl Run {
     /// One control period: the events due at this sample, then the walker's period. Returns the
     /// sample of its start, or `None` once fallen.
     pub fn advance(&mut self) -> Option<Sample> {
+        self.advance_actuated(Actuation::Controller)
+    }
+
+    /// [`Run::advance`] with the period's torques set by `act` ([`Walker::advance_actuated`]):
+    /// the events still apply, so a zero residual gives the run's own trace hash.
+    pub fn advance_actuated(&mut self, act: Actuation) -> Option<Sample> {
         if self.walker.fallen() {
             return None;
         }
@@ -205,7 +211,7 @@ impl Run {
         if changed {
             self.live.apply_live(&mut self.walker);
         }
-        self.walker.advance()
+        self.walker.advance_actuated(act)
     }
 
     /// Runs until `t_end` or a fall, handing each sample to `sink`.

@@ -11,7 +11,8 @@ use crate::error::Error;
 use crate::metrics::{Metrics, Summary};
 use crate::model::{BodyParams, Model, Side, NL, NQ, TABLE2_ANGLES};
 use crate::sample::Sample;
-use crate::sim::{JointTorques, Sim, SimParams, State, StepEvent};
+use crate::dynamics::RoleTorques;
+use crate::sim::{actuator_torque, JointTorques, Sim, SimParams, State, StepEvent};
 use crate::terrain::Terrain;
 use crate::trace::TraceHash;
 use serde::{Deserialize, Serialize};
@@ -233,7 +234,19 @@ impl Walker {
 
     /// [`Walker::advance`], calling `on_step` after every physics step of the period (for
     /// studies at the physics step's resolution: impacts, impulses).
-    pub fn advance_observed(&mut self, mut on_step: impl FnMut(&Sim, StepEvent)) -> Option<Sample> {
+    pub fn advance_observed(&mut self, on_step: impl FnMut(&Sim, StepEvent)) -> Option<Sample> {
+        self.period(Actuation::Controller, on_step)
+    }
+
+    /// One control period with the torques set by `act` instead of (or on top of) the
+    /// controller's: the step/reset API of reinforcement-learning environments. With
+    /// [`Actuation::Controller`], or a residual of exact zeros, this is bit for bit
+    /// [`Walker::advance`]. Returns the sample of its start, or `None` once fallen.
+    pub fn advance_actuated(&mut self, act: Actuation) -> Option<Sample> {
+        self.period(act, |_, _| {})
+    }
+
+    fn period(&mut self, act: Actuation, mut on_step: impl FnMut(&Sim, StepEvent)) -> Option<Sample> {
         if self.fallen() {
             return None;
         }
@@ -243,7 +256,7 @@ impl Walker {
             mu: self.sim.contact.mu,
             torque_limit: self.sim.params.torque_limit,
         };
-        let tau = self.ctrl.update(&sensors, &plant);
+        let tau = act.torques(self.ctrl.update(&sensors, &plant), plant.torque_limit);
         let support = self.sim.state.support;
         self.sim
             .set_torques(JointTorques::from_roles(&tau, support));
@@ -357,6 +370,39 @@ impl Walker {
             }
         }
         None
+    }
+}
+
+/// Who sets the joint torques of one control period ([`Walker::advance_actuated`]). The
+/// controller runs in every case, so its state and the trace's controller columns (x_hip, α,
+/// F_des, the commanded τ …) are what the paper's controller computed; the trace's applied
+/// torques and the trace hash are of what was applied.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Actuation {
+    /// The paper's controller alone.
+    Controller,
+    /// The controller's torques plus these, role order `[τst1, τst2, τsw2, τsw1]`, N·m; each sum
+    /// is limited to ±τ_max. A component that is exactly zero leaves the controller's torque
+    /// untouched (not even `−0 + 0`), so a zero residual is the controller bit for bit.
+    Residual(RoleTorques),
+    /// These torques instead of the controller's, role order, N·m, limited to ±τ_max.
+    Torques(RoleTorques),
+}
+
+impl Actuation {
+    /// The role-order torques applied, from the controller's `tau` (already limited).
+    fn torques(self, tau: RoleTorques, limit: f64) -> RoleTorques {
+        match self {
+            Actuation::Controller => tau,
+            Actuation::Residual(r) => std::array::from_fn(|i| {
+                if r[i] == 0.0 {
+                    tau[i]
+                } else {
+                    actuator_torque(tau[i] + r[i], limit)
+                }
+            }),
+            Actuation::Torques(t) => t.map(|v| actuator_torque(v, limit)),
+        }
     }
 }
 

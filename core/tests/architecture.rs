@@ -8,7 +8,7 @@ use std::path::Path;
 const LAYERS: &[&[&str]] = &[
     &["error"],
     &["model"],
-    &["dynamics"],
+    &["dynamics", "mjcf"],
     &["terrain"],
     &["contact"],
     &["sim"],
