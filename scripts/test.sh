@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the project: formatting, lints, native unit and behaviour tests (release
 # mode: the reproduction tests simulate many 20-s walks), the WASM build, its size budget and a
-# wasm32 clippy pass, its Node.js smoke test, and the browser tests in headless Chromium.
+# wasm32 clippy pass, its Node.js smoke test, and the browser tests in headless Chromium; the
+# Python package with pytest (scripts/test-python.sh).
 # Installs what a fresh machine lacks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,6 +21,9 @@ cargo test --workspace --release
 
 step "engine: biped sweep shards as Ray tasks on a local cluster, merged = single process"
 scripts/test-engine.sh
+
+step "python: pip install ./python (maturin) and pytest (hashes and trace.csv as the CLI's, errors, Gymnasium check_env, the MJCF in MuJoCo)"
+scripts/test-python.sh
 
 step "web: setup (WASM toolchain, npm packages, Chromium; quiet when present)"
 scripts/setup.sh

@@ -1,9 +1,10 @@
-//! The paper's Figures 5–11, regenerated from a walk's samples as PNG files (plotters, bitmap
-//! backend, with the bundled DejaVu Sans so the output does not depend on system fonts). A
+//! The paper's Figures 5–11, regenerated from a walk's samples as PNG or SVG files (plotters'
+//! bitmap and SVG backends, with the bundled DejaVu Sans so the output does not depend on system fonts). A
 //! comparison draws a second run under the first, in grey.
 
 use biped_core::metrics::{Summary, FY_BOUND};
 use biped_core::sample::Sample;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -22,8 +23,8 @@ pub(crate) fn register_font() {
 }
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
-/// A figure-drawing function.
-type Figure = fn(&Path, &FigureInput) -> DrawResult;
+/// The whole canvas of a figure, on any of plotters' backends (bitmap for PNG, SVG).
+type Root<DB> = DrawingArea<DB, Shift>;
 /// A polyline of plot coordinates.
 type Path2 = Vec<(f64, f64)>;
 
@@ -104,28 +105,68 @@ pub const FILES: &[&str] = &[
     "fig11_torques_right_leg.png",
 ];
 
-/// Writes every figure into `dir`; returns the paths written.
+/// The file formats of the figures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Bitmaps (the default).
+    Png,
+    /// Vector graphics, for papers and slides.
+    Svg,
+}
+
+/// Writes every figure into `dir` as PNG; returns the paths written.
 pub fn write_all(dir: &Path, input: &FigureInput) -> Result<Vec<String>, String> {
+    write_as(dir, input, Format::Png)
+}
+
+/// Writes every figure into `dir` in `format` (the PNG names, with `.svg` for SVG); returns
+/// the paths written.
+pub fn write_as(dir: &Path, input: &FigureInput, format: Format) -> Result<Vec<String>, String> {
     register_font();
     if input.samples.len() < 2 {
         return Err("too few samples to draw figures".into());
     }
-    let jobs: [(&str, Figure); 7] = [
-        (FILES[0], fig5),
-        (FILES[1], fig6),
-        (FILES[2], fig7),
-        (FILES[3], fig8),
-        (FILES[4], fig9),
-        (FILES[5], fig10),
-        (FILES[6], fig11),
-    ];
     let mut out = Vec::new();
-    for (name, f) in jobs {
-        let path = dir.join(name);
-        f(&path, input).map_err(|e| format!("{}: {e}", path.display()))?;
+    for (i, name) in FILES.iter().enumerate() {
+        let path = match format {
+            Format::Png => dir.join(name),
+            Format::Svg => dir.join(name).with_extension("svg"),
+        };
+        let drawn = match format {
+            Format::Png => draw(
+                i,
+                &BitMapBackend::new(&path, (W, H)).into_drawing_area(),
+                input,
+            ),
+            Format::Svg => draw(
+                i,
+                &SVGBackend::new(&path, (W, H)).into_drawing_area(),
+                input,
+            ),
+        };
+        drawn.map_err(|e| format!("{}: {e}", path.display()))?;
         out.push(path.display().to_string());
     }
     Ok(out)
+}
+
+/// Figure `i` of [`FILES`] on `root`.
+fn draw<DB: DrawingBackend>(i: usize, root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    match i {
+        0 => fig5(root, f),
+        1 => fig6(root, f),
+        2 => fig7(root, f),
+        3 => fig8(root, f),
+        4 => fig9(root, f),
+        5 => fig10(root, f),
+        _ => fig11(root, f),
+    }?;
+    root.present()?;
+    Ok(())
 }
 
 fn range(vals: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
@@ -201,9 +242,10 @@ macro_rules! legend {
     };
 }
 
-fn fig5(path: &Path, f: &FigureInput) -> DrawResult {
-    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn fig5<DB: DrawingBackend>(root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let s = f.samples;
     let o = f.other_over(s);
     // The true motion: hip relative to the support foot, hip velocity in the world.
@@ -211,7 +253,7 @@ fn fig5(path: &Path, f: &FigureInput) -> DrawResult {
     let xr = range(s.iter().chain(o).map(px), 0.05);
     let yr = range(s.iter().chain(o).map(|x| x.hip_vel[0]), 0.05);
     let mut c = chart!(
-        &root,
+        root,
         format!(
             "Fig. 5 — phase plane of the hip's horizontal motion ({})",
             f.title
@@ -264,7 +306,6 @@ fn fig5(path: &Path, f: &FigureInput) -> DrawResult {
     .label("final state")
     .legend(|(x, y)| Circle::new((x + 10, y), 5, GREEN.stroke_width(2)));
     legend!(c);
-    root.present()?;
     Ok(())
 }
 
@@ -291,14 +332,15 @@ fn time_axis(s: &[Sample]) -> (f64, f64) {
     (s[0].time, s[s.len() - 1].time.max(s[0].time + 1e-3))
 }
 
-fn fig6(path: &Path, f: &FigureInput) -> DrawResult {
-    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn fig6<DB: DrawingBackend>(root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let s = f.samples;
     let o = f.other_over(s);
     let yr = range(s.iter().chain(o).map(|x| x.torso), 0.08);
     let mut c = chart!(
-        &root,
+        root,
         format!(
             "Fig. 6 — torso posture angle (max |θ| {:.4} rad, last 5 s {:.4} rad)",
             f.summary.torso_max_abs_rad, f.summary.torso_max_abs_recent_rad
@@ -319,13 +361,13 @@ fn fig6(path: &Path, f: &FigureInput) -> DrawResult {
     if !o.is_empty() {
         legend!(c);
     }
-    root.present()?;
     Ok(())
 }
 
-fn fig7(path: &Path, f: &FigureInput) -> DrawResult {
-    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn fig7<DB: DrawingBackend>(root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let s = f.samples;
     let o = f.other_over(s);
     let yr = range(
@@ -336,7 +378,7 @@ fn fig7(path: &Path, f: &FigureInput) -> DrawResult {
         0.08,
     );
     let mut c = chart!(
-        &root,
+        root,
         "Fig. 7 — hip height with respect to the support foot",
         time_axis(s),
         yr,
@@ -367,13 +409,13 @@ fn fig7(path: &Path, f: &FigureInput) -> DrawResult {
     .label("y_hip^des")
     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
     legend!(c);
-    root.present()?;
     Ok(())
 }
 
-fn fig8(path: &Path, f: &FigureInput) -> DrawResult {
-    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn fig8<DB: DrawingBackend>(root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let s = window(f.samples, 2.0);
     let o = f.other_over(s);
     let yr = range(
@@ -384,7 +426,7 @@ fn fig8(path: &Path, f: &FigureInput) -> DrawResult {
         0.05,
     );
     let mut c = chart!(
-        &root,
+        root,
         format!(
             "Fig. 8 — vertical contact force control (peak over the walk {:.0} N)",
             f.summary.fy_max_n
@@ -425,13 +467,13 @@ fn fig8(path: &Path, f: &FigureInput) -> DrawResult {
         ))?;
     }
     legend!(c);
-    root.present()?;
     Ok(())
 }
 
-fn fig9(path: &Path, f: &FigureInput) -> DrawResult {
-    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn fig9<DB: DrawingBackend>(root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let s = one_step(f.samples);
     let o = f.other_over(s);
     let yr = range(
@@ -441,7 +483,7 @@ fn fig9(path: &Path, f: &FigureInput) -> DrawResult {
         0.05,
     );
     let mut c = chart!(
-        &root,
+        root,
         "Fig. 9 — horizontal contact force in a typical single support phase",
         time_axis(s),
         yr,
@@ -473,13 +515,13 @@ fn fig9(path: &Path, f: &FigureInput) -> DrawResult {
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
     }
     legend!(c);
-    root.present()?;
     Ok(())
 }
 
-fn fig10(path: &Path, f: &FigureInput) -> DrawResult {
-    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn fig10<DB: DrawingBackend>(root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let s = window(f.samples, 2.0);
     let o = f.other_over(s);
     let xr = range(
@@ -495,7 +537,7 @@ fn fig10(path: &Path, f: &FigureInput) -> DrawResult {
         0.08,
     );
     let mut c = chart!(
-        &root,
+        root,
         "Fig. 10 — trajectories of the swing foot with respect to the hip",
         xr,
         yr,
@@ -541,18 +583,18 @@ fn fig10(path: &Path, f: &FigureInput) -> DrawResult {
         }
     }
     legend!(c);
-    root.present()?;
     Ok(())
 }
 
-fn fig11(path: &Path, f: &FigureInput) -> DrawResult {
-    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn fig11<DB: DrawingBackend>(root: &Root<DB>, f: &FigureInput) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let s = window(f.samples, 2.0);
     let o = f.other_over(s);
     let lim = f.torque_limit;
     let mut c = chart!(
-        &root,
+        root,
         "Fig. 11 — actuation torque of each joint of the right leg",
         time_axis(s),
         (-1.1 * lim, 1.1 * lim),
@@ -596,6 +638,5 @@ fn fig11(path: &Path, f: &FigureInput) -> DrawResult {
         ))?;
     }
     legend!(c);
-    root.present()?;
     Ok(())
 }

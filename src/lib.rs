@@ -13,6 +13,8 @@ pub mod cli;
 pub mod figures;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod sweep_map;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod video;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

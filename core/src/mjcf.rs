@@ -72,8 +72,14 @@ pub fn mjcf(body: &BodyParams, torque_limit: f64, timestep: f64) -> Result<Strin
     // Support leg up from the foot (links extend along +z of their frames), then the torso,
     // then the swing leg down from the hip (along −z).
     open(w, 2, "shank_st", 0.0);
-    let _ = writeln!(w, "      <joint name=\"x_c\" type=\"slide\" axis=\"1 0 0\"/>");
-    let _ = writeln!(w, "      <joint name=\"y_c\" type=\"slide\" axis=\"0 0 1\"/>");
+    let _ = writeln!(
+        w,
+        "      <joint name=\"x_c\" type=\"slide\" axis=\"1 0 0\"/>"
+    );
+    let _ = writeln!(
+        w,
+        "      <joint name=\"y_c\" type=\"slide\" axis=\"0 0 1\"/>"
+    );
     let _ = writeln!(w, "      <joint name=\"th_st0\"/>");
     link(w, 3, sh, sh.com, sh.length);
     foot(w, 3, "foot_st");
@@ -112,11 +118,7 @@ pub fn mjcf(body: &BodyParams, torque_limit: f64, timestep: f64) -> Result<Strin
     let _ = writeln!(w, "  </actuator>");
     let q: Vec<String> = TABLE2_ANGLES.iter().map(|a| a.to_string()).collect();
     let _ = writeln!(w, "  <keyframe>");
-    let _ = writeln!(
-        w,
-        "    <key name=\"table2\" qpos=\"0 0 {}\"/>",
-        q.join(" ")
-    );
+    let _ = writeln!(w, "    <key name=\"table2\" qpos=\"0 0 {}\"/>", q.join(" "));
     let _ = writeln!(w, "  </keyframe>");
     let _ = writeln!(w, "</mujoco>");
     Ok(x)

@@ -7,11 +7,11 @@
 
 use crate::contact::ContactParams;
 use crate::control::{Controller, ControllerParams, Plant, Sensors};
+use crate::dynamics::RoleTorques;
 use crate::error::Error;
 use crate::metrics::{Metrics, Summary};
 use crate::model::{BodyParams, Model, Side, NL, NQ, TABLE2_ANGLES};
 use crate::sample::Sample;
-use crate::dynamics::RoleTorques;
 use crate::sim::{actuator_torque, JointTorques, Sim, SimParams, State, StepEvent};
 use crate::terrain::Terrain;
 use crate::trace::TraceHash;
@@ -246,7 +246,11 @@ impl Walker {
         self.period(act, |_, _| {})
     }
 
-    fn period(&mut self, act: Actuation, mut on_step: impl FnMut(&Sim, StepEvent)) -> Option<Sample> {
+    fn period(
+        &mut self,
+        act: Actuation,
+        mut on_step: impl FnMut(&Sim, StepEvent),
+    ) -> Option<Sample> {
         if self.fallen() {
             return None;
         }

@@ -33,6 +33,7 @@ Episodes
 
 from __future__ import annotations
 
+import math
 from typing import Any, Dict, Optional, Sequence, Tuple
 
 import gymnasium
@@ -115,30 +116,17 @@ class WalkerEnv(gymnasium.Env):
     def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
         w = self._walk
         a = np.asarray(action, dtype=np.float64).reshape(4).tolist()
-        x0 = w.hip[0]
-        t0 = w.time
-        cost = 0.0
-        periods = 0
-        for _ in range(self.frame_skip):
-            if w.samples >= w.samples_end or not w.step(a, self.residual):
-                break
-            periods += 1
-            tau = w.applied_torques
-            lim = w.torque_limit
-            cost += sum((t / lim) ** 2 for t in tau) / 4.0
-            if w.fallen:
-                break
+        obs, dx, dt, cost, _ = w.advance(a, self.residual, self.frame_skip, self.ahead)
         fallen = w.fallen
-        dt = w.time - t0
-        v = (w.hip[0] - x0) / dt if dt > 0 else 0.0
-        reward = self.speed_weight * float(np.exp(-(((v - w.v_des) / self.speed_scale) ** 2)))
-        reward -= self.torque_weight * (cost / periods if periods else 0.0)
+        v = dx / dt if dt > 0 else 0.0
+        reward = self.speed_weight * math.exp(-(((v - w.v_des) / self.speed_scale) ** 2))
+        reward -= self.torque_weight * cost
         if not fallen:
             reward += self.alive_bonus
         truncated = (not fallen) and w.samples >= w.samples_end
         info = self._info()
         info["speed"] = v
-        return self._obs(), float(reward), bool(fallen), bool(truncated), info
+        return np.asarray(obs, dtype=np.float64), float(reward), fallen, truncated, info
 
 
 def register_envs() -> None:

@@ -65,7 +65,10 @@ impl Column {
 
 /// What the Python layer gets back from `run`: `biped run`'s JSON and the trace's columns as
 /// `(name, kind, bytes)`.
-type RunOutput<'py> = (String, Vec<(&'static str, &'static str, Bound<'py, PyByteArray>)>);
+type RunOutput<'py> = (
+    String,
+    Vec<(&'static str, &'static str, Bound<'py, PyByteArray>)>,
+);
 
 /// One walk of `link` (a built-in preset or a share link) with `sets` applied, for `duration`
 /// seconds (default: the link's stop time, else 20). Returns the JSON `biped run` prints and,
@@ -134,7 +137,10 @@ fn walk(
 /// `(name, unit, meaning)` of every column of `trace.csv`, in order.
 #[pyfunction]
 pub fn trace_columns() -> Vec<(&'static str, &'static str, &'static str)> {
-    COLUMNS.iter().map(|c| (c.name, c.unit, c.meaning)).collect()
+    COLUMNS
+        .iter()
+        .map(|c| (c.name, c.unit, c.meaning))
+        .collect()
 }
 
 /// The parameter registry as JSON: key, group, symbol, unit, range (or choices), the `paper`

@@ -32,7 +32,12 @@ fn pool(jobs: Option<usize>) -> PyResult<rayon::ThreadPool> {
 /// rows of `results.jsonl` in run order.
 #[pyfunction]
 #[pyo3(signature = (spec, sets=Vec::new(), jobs=None))]
-pub fn sweep(py: Python<'_>, spec: &str, sets: Vec<String>, jobs: Option<usize>) -> PyResult<String> {
+pub fn sweep(
+    py: Python<'_>,
+    spec: &str,
+    sets: Vec<String>,
+    jobs: Option<usize>,
+) -> PyResult<String> {
     let t0 = Instant::now();
     let mut def: SweepDef =
         serde_json::from_str(spec).map_err(|e| value_error(format!("sweep definition: {e}")))?;

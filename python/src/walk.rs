@@ -20,9 +20,7 @@ pub struct Walk {
 fn four(v: &[f64]) -> PyResult<[f64; 4]> {
     match v {
         [a, b, c, d] if v.iter().all(|x| x.is_finite()) => Ok([*a, *b, *c, *d]),
-        [_, _, _, _] => Err(value_error(
-            "action: every torque must be a finite number",
-        )),
+        [_, _, _, _] => Err(value_error("action: every torque must be a finite number")),
         _ => Err(value_error(format!(
             "action: 4 torques [τst1, τst2, τsw2, τsw1] (N·m), got {}",
             v.len()
@@ -63,6 +61,52 @@ impl Walk {
         Ok(self.run.advance_actuated(act).is_some())
     }
 
+    /// Up to `periods` control periods with one action held (as [`Walk::step`]), stopping at a
+    /// fall or at the end of the duration; then the observation for `ahead`. Returns
+    /// `(observation, hip travel in x (m), time stepped (s), mean of (τ/τ_max)² over the
+    /// periods and joints, periods stepped)`: one call per environment step.
+    #[pyo3(signature = (action=None, residual=false, periods=1, ahead=Vec::new()))]
+    fn advance(
+        &mut self,
+        action: Option<Vec<f64>>,
+        residual: bool,
+        periods: usize,
+        ahead: Vec<f64>,
+    ) -> PyResult<(Vec<f64>, f64, f64, f64, usize)> {
+        let act = match action {
+            None => Actuation::Controller,
+            Some(v) if residual => Actuation::Residual(four(&v)?),
+            Some(v) => Actuation::Torques(four(&v)?),
+        };
+        let (x0, t0) = (self.hip().0, self.run.time());
+        let lim = self.torque_limit();
+        let mut cost = 0.0;
+        let mut done = 0;
+        while done < periods && self.run.samples() < self.n_end {
+            if self.run.advance_actuated(act).is_none() {
+                break;
+            }
+            done += 1;
+            cost += self
+                .applied_torques()
+                .iter()
+                .map(|t| (t / lim) * (t / lim))
+                .sum::<f64>()
+                / 4.0;
+            if self.run.walker().fallen() {
+                break;
+            }
+        }
+        let mean = if done > 0 { cost / done as f64 } else { 0.0 };
+        Ok((
+            self.observation(ahead),
+            self.hip().0 - x0,
+            self.run.time() - t0,
+            mean,
+            done,
+        ))
+    }
+
     /// Runs the controller alone until the end of the duration or a fall, without the GIL.
     fn finish(&mut self, py: Python<'_>) {
         let run = &mut self.run;
@@ -84,7 +128,11 @@ impl Walk {
         o.extend_from_slice(&s.qd);
         o.extend_from_slice(&d.contact_st.force);
         o.extend_from_slice(&d.contact_sw.force);
-        o.extend(ahead.iter().map(|a| sim.terrain.height(hip[0] + a) - s.q[1]));
+        o.extend(
+            ahead
+                .iter()
+                .map(|a| sim.terrain.height(hip[0] + a) - s.q[1]),
+        );
         o
     }
 

@@ -10,8 +10,12 @@ use serde_json::json;
 pub struct ModelArgs {
     /// The state as JSON: {"q":[x_c, y_c, θst0, θst1, θst2, θsw2, θsw1], "qd":[7 rates]}
     /// (m, rad, m/s, rad/s; conventions of docs/model.md). "qd" may be omitted (zero).
-    #[arg(long)]
-    state: String,
+    #[arg(long, required_unless_present = "mjcf")]
+    state: Option<String>,
+    /// Write the walker (Table 1, the paper's ±150 N·m motors) as MuJoCo XML to this file
+    /// (docs/python.md: MuJoCo's qpos is q; its contact is not eq. 2).
+    #[arg(long, value_name = "FILE")]
+    mjcf: Option<std::path::PathBuf>,
 }
 
 #[derive(Deserialize)]
@@ -66,9 +70,21 @@ fn parse_state(text: &str) -> Result<([f64; NQ], [f64; NQ]), CliError> {
 }
 
 pub fn run(a: ModelArgs) -> Result<(), CliError> {
-    let (q, qd) = parse_state(&a.state)?;
-    let model = Model::table1();
-    let out = model_json(&model, &q, &qd);
+    let mut out = match &a.state {
+        Some(state) => {
+            let (q, qd) = parse_state(state)?;
+            model_json(&Model::table1(), &q, &qd)
+        }
+        None => json!({}),
+    };
+    if let Some(path) = &a.mjcf {
+        let p = biped_core::preset::builtin("paper").expect("the paper preset is built in");
+        let text = biped_core::mjcf::mjcf(&p.body, p.sim.torque_limit, p.sim.dt)?;
+        std::fs::write(path, &text)
+            .map_err(|e| CliError(format!("--mjcf: cannot write {}: {e}", path.display())))?;
+        out["mjcf"] = path.display().to_string().into();
+        out["mjcf_bytes"] = text.len().into();
+    }
     println!("{}", serde_json::to_string(&out)?);
     Ok(())
 }

@@ -4,7 +4,8 @@
 //! runs overlaid.
 
 use super::{preset_arg, CliError};
-use crate::figures::{self, FigureInput, Overlay};
+use crate::figures::{self, FigureInput, Format, Overlay};
+use crate::video::Recorder;
 use biped_core::compare::compare;
 use biped_core::preset::{comparison_fragment, fragment, link, Preset};
 use biped_core::run;
@@ -42,10 +43,30 @@ pub struct RunArgs {
     /// Base URL of the share link in the summary.
     #[arg(long, default_value = super::DEFAULT_BASE_URL)]
     base_url: String,
+    /// With --out: `svg` also writes the figures as SVG beside the PNGs.
+    #[arg(long, value_name = "FORMAT", default_value = "png", value_parser = ["png", "svg"])]
+    figures: String,
+    /// Render the walk as an animated GIF: the walker, the ground and the contact forces, for
+    /// papers and slides (one run, not a comparison).
+    #[arg(long, value_name = "FILE.gif")]
+    video: Option<PathBuf>,
+    /// Frames per second of simulated time in --video (1 to 50; real time when played).
+    #[arg(long, default_value_t = 25, requires = "video")]
+    fps: u32,
 }
 
 pub fn run(a: RunArgs) -> Result<(), CliError> {
+    if a.figures == "svg" && a.out.is_none() {
+        return Err(CliError(
+            "--figures svg writes into the --out directory: give --out DIR".into(),
+        ));
+    }
     let (main, named) = preset_arg::resolve_pair(&a.preset, &a.set)?;
+    if a.video.is_some() && (a.compare.is_some() || named.is_some()) {
+        return Err(CliError(
+            "--video records one run: give it without --compare or a comparison link".into(),
+        ));
+    }
     match (&a.compare, named) {
         (Some(_), Some(_)) => Err(CliError(
             "--preset already names a comparison run (a=…): give --compare or a link with a=, not both"
@@ -63,13 +84,45 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
 
 fn single(a: &RunArgs, preset: &Preset) -> Result<(), CliError> {
     let duration = run::duration(preset, a.duration).map_err(|e| CliError(format!("--{e}")))?;
-    let done = walk_one(preset, duration, a.out.as_deref(), &a.base_url, "")?;
+    let mut recorder = match &a.video {
+        Some(path) => Some(
+            Recorder::new(
+                path,
+                &preset.setup(),
+                a.fps,
+                format!("preset {}", preset.base),
+            )
+            .map_err(CliError)?,
+        ),
+        None => None,
+    };
+    let done = walk_one(
+        preset,
+        duration,
+        a.out.as_deref(),
+        &a.base_url,
+        "",
+        recorder.as_mut(),
+    )?;
     let mut json = done.json;
+    if let (Some(r), Some(path)) = (recorder, &a.video) {
+        let every = r.every();
+        let frames = r.finish().map_err(CliError)?;
+        json["video"] = serde_json::json!({
+            "file": path.display().to_string(),
+            "frames": frames,
+            "fps": a.fps,
+            "samples_per_frame": every,
+        });
+    }
     if let Some(dir) = &a.out {
         let input = figure_input(preset, &done.samples, &done.walker, None);
         let figs = figures::write_all(dir, &input).map_err(CliError)?;
-        if let Some(obj) = json.as_object_mut() {
-            obj.insert("figures".into(), figs.into());
+        json["figures"] = figs.into();
+        if a.figures == "svg" {
+            json["figures_svg"] = figures::write_as(dir, &input, Format::Svg)
+                .map_err(CliError)?
+                .into();
         }
         write_json(&dir.join("summary.json"), &json)?;
     }
@@ -82,8 +135,8 @@ fn comparison(a: &RunArgs, pa: &Preset, pb: &Preset) -> Result<(), CliError> {
     let db = run::duration(pb, a.duration).map_err(|e| CliError(format!("B: --{e}")))?;
     let sub = |name: &str| a.out.as_ref().map(|d| d.join(name));
     let (dir_a, dir_b) = (sub("a"), sub("b"));
-    let ra = walk_one(pa, da, dir_a.as_deref(), &a.base_url, "A: ")?;
-    let rb = walk_one(pb, db, dir_b.as_deref(), &a.base_url, "B: ")?;
+    let ra = walk_one(pa, da, dir_a.as_deref(), &a.base_url, "A: ", None)?;
+    let rb = walk_one(pb, db, dir_b.as_deref(), &a.base_url, "B: ", None)?;
     let table = compare(&ra.walker.summary(), &rb.walker.summary());
     let frag = comparison_fragment(pb, pa);
     let base = a.base_url.split('#').next().unwrap_or(&a.base_url);
@@ -104,6 +157,11 @@ fn comparison(a: &RunArgs, pa: &Preset, pb: &Preset) -> Result<(), CliError> {
         let input = figure_input(pb, &rb.samples, &rb.walker, Some(overlay));
         let figs = figures::write_all(dir, &input).map_err(CliError)?;
         json["figures"] = figs.into();
+        if a.figures == "svg" {
+            json["figures_svg"] = figures::write_as(dir, &input, Format::Svg)
+                .map_err(CliError)?
+                .into();
+        }
         write_json(&dir.join("summary.json"), &json)?;
     }
     println!("{}", serde_json::to_string(&json)?);
@@ -117,14 +175,15 @@ struct Walked {
     json: serde_json::Value,
 }
 
-/// Walks `preset` for `duration` s; with `dir`, writes trace.csv and steps.csv there. `who`
-/// prefixes error messages ("A: ", "B: " in a comparison).
+/// Walks `preset` for `duration` s; with `dir`, writes trace.csv and steps.csv there; with
+/// `video`, hands it every sample. `who` prefixes error messages ("A: ", "B: " in a comparison).
 fn walk_one(
     preset: &Preset,
     duration: f64,
     dir: Option<&Path>,
     base_url: &str,
     who: &str,
+    mut video: Option<&mut Recorder>,
 ) -> Result<Walked, CliError> {
     let mut csv = match dir {
         Some(dir) => {
@@ -153,7 +212,13 @@ fn walk_one(
     });
     let mut row = String::with_capacity(1024);
     let mut io_error: Option<std::io::Error> = None;
+    let mut video_error: Option<String> = None;
     let walker = run::walk(preset, duration, |s| {
+        if let Some(v) = video.as_deref_mut() {
+            if video_error.is_none() {
+                video_error = v.sample(s).err();
+            }
+        }
         if let Some((w, _)) = csv.as_mut() {
             row.clear();
             csv_row(&mut row, s);
@@ -180,6 +245,9 @@ fn walk_one(
     }
     if let Some(e) = io_error {
         return Err(CliError(format!("writing trace.csv failed: {e}")));
+    }
+    if let Some(e) = video_error {
+        return Err(CliError(e));
     }
     let mut json = serde_json::to_value(walker.summary())?;
     if let Some(obj) = json.as_object_mut() {
