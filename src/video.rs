@@ -25,8 +25,8 @@ const H: u32 = 360;
 const SCALE: f64 = 200.0;
 /// The camera looks this far below the hip, m (the ground sits near the bottom).
 const CAMERA_BELOW_HIP: f64 = 0.35;
-/// Length of a contact-force arrow per newton, m/N (the walker's weight, 460 N, is 0.115 m).
-const ARROW_PER_N: f64 = 2.5e-4;
+/// Length of a contact-force arrow per newton, m/N (the walker's weight, 460 N, is 0.23 m).
+const ARROW_PER_N: f64 = 5e-4;
 /// Most frames per second (GIF delays are whole centiseconds, and viewers slow delays under
 /// 2 cs down).
 pub const MAX_FPS: u32 = 50;

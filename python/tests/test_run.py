@@ -102,7 +102,7 @@ def test_sweep_rows_equal_results_jsonl(cli, tmp_path):
     assert got["rows"] == rows
     for k in ("runs", "cells", "valid", "successes", "success_fraction", "fingerprint"):
         assert got[k] == out[k], k
-    with pytest.raises(ValueError, match="axes"):
+    with pytest.raises(ValueError, match="unknown key 'nokey'"):
         biped.sweep({"axes": [{"key": "nokey", "lo": 0, "hi": 1, "n": 2}]})
 
 
