@@ -50,8 +50,14 @@ step "web: clippy for wasm32 (the build's toolchain, scripts/clippy_wasm/clippy.
 step "web: Node.js smoke test of the WASM core (same hashes as native)"
 (cd tests/web && node --test node-smoke.test.mjs)
 
+step "web: type-check web/main.js and the browser tests against web/biped.d.ts (tsc)"
+(cd tests/web && npx --no-install tsc -p .)
+
 step "web: browser tests (headless Chromium: WebGPU, WebGL2, error pages)"
 (cd tests/web && node --test --test-concurrency=1 browser.test.mjs tuner.test.mjs)
+
+step "web: the tuning loop: edits, drags, A/B windows, layout, banners, run library, renderer (WebGPU, WebGL2)"
+(cd tests/web && node --test --test-concurrency=1 loop.test.mjs)
 
 step "web: robustness map in Web Workers (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 map.test.mjs)

@@ -112,7 +112,12 @@ pub enum VideoError {
 
 impl Recorder {
     /// Starts `path` for the walk of `setup` at `fps` frames per second of simulated time.
-    pub fn new(path: &Path, setup: &WalkSetup, fps: u32, title: String) -> Result<Self, VideoError> {
+    pub fn new(
+        path: &Path,
+        setup: &WalkSetup,
+        fps: u32,
+        title: String,
+    ) -> Result<Self, VideoError> {
         if fps == 0 || fps > MAX_FPS {
             return Err(VideoError::Fps(fps));
         }
@@ -187,13 +192,10 @@ impl Recorder {
             path: path.clone(),
             source: e,
         };
-        let w = self
-            .encoder
-            .into_inner()
-            .map_err(|e| VideoError::Encode {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
+        let w = self.encoder.into_inner().map_err(|e| VideoError::Encode {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
         w.into_inner().map_err(|e| write(e.into_error()))?;
         Ok(self.frames)
     }

@@ -22,10 +22,7 @@ const CHECKSUM: &str = ",\"checksum\":\"";
 /// A row as `results.jsonl` holds it (one line, no newline): the row's JSON with its checksum
 /// as the last field.
 pub fn row_line(r: &RunRow) -> Result<String, CliError> {
-    let body = serde_json::to_string(r)?;
-    let sum = row_checksum(&body);
-    let open = body.strip_suffix('}').unwrap_or(&body);
-    Ok(format!("{open}{CHECKSUM}{sum}\"}}"))
+    Ok(biped_core::sweep::with_checksum(&serde_json::to_string(r)?))
 }
 
 /// Reads line `n` of `path` as a row of `sweep`: the checksum must be its text's, the text must

@@ -13,7 +13,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { ARTIFACTS, BIPED_BIN, appUrl, cliRun, colourStats, decodePng, launch, sleep, startServer } from './common.mjs';
+import { ARTIFACTS, BIPED_BIN, appUrl, cliRun, colourStats, decodePng, launch, sleep, startServer, assertLaunchedBackend } from './common.mjs';
 
 const T_TEST = 400_000;
 const T_READY = 120_000;
@@ -70,6 +70,7 @@ async function until(page, fn, arg, what, timeout = T_JOB) {
 async function waitReady(page) {
   await until(page, () => window.biped.ready() || window.biped.failure() !== null, null, 'the first frame', T_READY);
   assert.equal(await page.evaluate(() => window.biped.failure()), null);
+  await assertLaunchedBackend(page);
 }
 
 function cli(args) {
@@ -105,7 +106,12 @@ for (const backend of BACKENDS) {
         return m.status === 'found' && m.pairs.length >= 8;
       }, null, 'the fixed point and eight pairs of steps');
       const m1 = await mapState(page);
-      await sleep(3000);
+      // Points keep coming, a pair per step (a condition, not a sleep: a loaded machine walks
+      // fewer steps a second); 60 pairs is the map's cap.
+      await until(page, (n) => {
+        const m = JSON.parse(window.biped.return_map_state());
+        return m.pairs.length > n || m.pairs.length === 60;
+      }, m1.pairs.length, 'a new pair of steps');
       const m2 = await mapState(page);
       assert.ok(m2.pairs.length > m1.pairs.length || m2.pairs.length === 60, `a point per step: ${m1.pairs.length} -> ${m2.pairs.length}`);
       const want = cli(['stability', '--preset', FLAT]);
@@ -137,6 +143,9 @@ for (const backend of BACKENDS) {
       assert.equal(p.total, 4);
       assert.equal(p.done, 4);
       assert.deepEqual(p.notices, []);
+      // The bars fill in as searches finish: some state short of all four was seen.
+      assert.ok([...seen].some((d) => d < 4), `the test was only ever seen done: ${[...seen]}`);
+      assert.ok(seen.has(4));
       // The walker walks on beside the workers (the searches may end before a frame has
       // advanced it by much: wait for it rather than sample once).
       await until(page, (t) => JSON.parse(window.biped.state()).time_s > t + 0.2, s0.time_s, 'the walker to keep walking');
@@ -165,11 +174,9 @@ for (const backend of BACKENDS) {
       const s = await state(page);
       assert.equal(s.fell, false);
       assert.match(link, /&e=[0-9.]+:push=-[0-9.]+,0,0\.1/);
-      const withPush = cliRun(link).trace_hash;
-      if (s.trace_hash !== withPush) {
-        // A main view that does not run timed events yet walks the link without its push.
-        assert.equal(s.trace_hash, cliRun(link.replace(/&e=[^&]*/g, '')).trace_hash, 'the link, with or without its push');
-      }
+      // The opened run is the link's, push included (a view that dropped the push differs).
+      assert.equal(s.trace_hash, cliRun(link).trace_hash, 'the run of the bar is its link, with its push');
+      assert.notEqual(s.trace_hash, cliRun(link.replace(/&e=[^&]*/g, '')).trace_hash, 'and the push changes the walk');
       assert.notEqual(await page.evaluate(() => window.biped.push_open(7, false)), '');
     });
 
@@ -180,8 +187,19 @@ for (const backend of BACKENDS) {
       const m = await mapState(page);
       assert.equal(m.fixed_point, null);
       assert.match(m.note, /no fixed point/);
-      // A push test on a walk that cannot be pushed is refused with a reason, not a hang.
+      // Settings that cannot be tested are refused at once, with the reason.
       assert.match(await page.evaluate(() => window.biped.push_test({ phases: 0 })), /phases/);
+      // A walk that cannot be pushed (it falls before the step pushed): the test stops with
+      // the reason, not a hang.
+      await page.evaluate(() => window.biped.open('v=1&preset=flat&mu=0.05'));
+      assert.equal(await page.evaluate(() => window.biped.push_test({ phases: 1 })), '');
+      await until(page, () => {
+        const p = JSON.parse(window.biped.push_state());
+        return !p.running && p.notices.length > 0;
+      }, null, 'the push test to stop with a notice');
+      const refused = await pushState(page);
+      assert.match(refused.notices.join(' '), /falls before step/, JSON.stringify(refused.notices));
+      assert.equal(refused.done, 0);
     });
 
     test('a map with tied keys (the ground study in the tuner) equals biped sweep --tie', { timeout: T_TEST }, async () => {

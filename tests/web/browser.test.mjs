@@ -23,6 +23,7 @@ import {
   openApp,
   sleep,
   startServer,
+  assertLaunchedBackend,
 } from './common.mjs';
 
 /** SwiftShader is slow (first frame 1–2 s, frames of 100 ms and more): generous timeouts. */
@@ -75,6 +76,7 @@ async function waitReady(page) {
   await until(page, () => window.biped.ready() || window.biped.failure() !== null, null, 'the first frame', T_READY);
   const failure = await page.evaluate(() => window.biped.failure());
   assert.equal(failure, null, `the page could not start: ${JSON.stringify(failure)}`);
+  await assertLaunchedBackend(page);
 }
 
 async function visibleText(page, selector) {
@@ -146,18 +148,25 @@ for (const backend of BACKENDS) {
         window.biped.plots(false);
         window.biped.reset();
       });
-      await sleep(1500);
+      // A first picture once the restarted walk runs, then pictures until the scene has moved
+      // (a condition, not a sleep: a loaded machine draws fewer frames a second).
+      await until(page, () => JSON.parse(window.biped.state()).time_s > 0.2, null, 'the walk to start');
       const a = await decodePng(await page.screenshot());
-      await until(page, (t) => JSON.parse(window.biped.state()).time_s > t, 0.6, 'the walk to go on');
-      await sleep(1500);
-      const bPng = await page.screenshot();
-      fs.writeFileSync(path.join(ARTIFACTS, `${backend}-scene.png`), bPng);
-      const b = await decodePng(bPng);
       const scene = { x: VIEWPORT.width * 0.3, y: VIEWPORT.height * 0.2, width: VIEWPORT.width * 0.4, height: VIEWPORT.height * 0.75 };
+      let b = a;
+      let moved = 0;
+      let bPng = null;
+      const tMove = Date.now();
+      while (moved < 200 && Date.now() - tMove < 60_000) {
+        await until(page, (t) => JSON.parse(window.biped.state()).time_s > t + 0.3, (await state(page)).time_s, 'the walk to go on');
+        bPng = await page.screenshot();
+        b = await decodePng(bPng);
+        moved = changedPixels(a, b, scene);
+      }
+      fs.writeFileSync(path.join(ARTIFACTS, `${backend}-scene.png`), bPng);
       const st = colourStats(b, scene);
       assert.ok(st.distinct >= 8, `the scene has ${st.distinct} colours`);
-      const moved = changedPixels(a, b, scene);
-      assert.ok(moved >= 200, `only ${moved} pixels of the scene changed in 1.5 s of walking`);
+      assert.ok(moved >= 200, `only ${moved} pixels of the scene changed in a minute of walking`);
       await page.evaluate(() => window.biped.plots(true));
     });
 

@@ -319,6 +319,16 @@ export async function openApp(browser, serverUrl, hash = '', { viewport = { widt
 }
 
 /**
+ * Asserts that the app in PAGE draws with the backend its browser was launched for (see
+ * assertBackend); a browser launched for no backend ('none') is not checked.
+ * @param {import('playwright-core').Page} page
+ */
+export async function assertLaunchedBackend(page) {
+  const backend = BACKENDS.get(page.context().browser());
+  if (backend === 'webgpu' || backend === 'webgl2') await assertBackend(page, backend);
+}
+
+/**
  * Asserts that the app draws with BACKEND (the page could otherwise fall back to WebGL2 without
  * a WebGPU adapter, and a "webgpu" test would silently test WebGL2). Call once the app is ready.
  */

@@ -220,7 +220,15 @@ for (const backend of BACKENDS) {
       await page.evaluate(() => window.biped.open('v=1&preset=flat&e=0.5:push=-200,0,0.1&map=amp=0,0.01;duration=1'));
       await waitFor(page, () => JSON.parse(window.biped.state()).fell === true, null, 'the fall');
       await waitFor(page, () => Boolean(window.biped.layout().regions['fall banner']), null, 'the fall banner');
-      const lay = await appLayout(page);
+      // An area is laid out in the frame it appears and painted from the next: wait for two
+      // frames that agree on where it is.
+      let lay = await appLayout(page);
+      for (;;) {
+        await page.evaluate(() => new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(() => res(undefined)))));
+        const next = await appLayout(page);
+        if (JSON.stringify(next.regions['fall banner']) === JSON.stringify(lay.regions['fall banner'])) break;
+        lay = next;
+      }
       const banner = lay.regions['fall banner'];
       const scene = lay.regions.scene;
       assert.ok(banner.x >= scene.x - 0.5 && banner.x + banner.w <= scene.x + scene.w + 0.5, `banner ${JSON.stringify(banner)} within the scene ${JSON.stringify(scene)}`);

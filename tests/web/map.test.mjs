@@ -1,4 +1,5 @@
-// Browser tests of the Robustness view (src/app/robustness.rs, web/map-workers.js) on both
+// Browser tests of the Robustness view (src/app/jobs/map.rs, src/app/ui/views/robustness.rs,
+// web/job-workers.js) on both
 // backends: the map fills in from Web Workers while the walker keeps walking, a real mouse click
 // on a cell opens its run with the trace hash `biped run` gives, map_state() describes every
 // cell, "Download results" equals `biped sweep`'s results.jsonl, the share link reproduces the
@@ -13,7 +14,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { ARTIFACTS, BIPED_BIN, appUrl, cliRun, firstDifference, launch, sleep, startServer } from './common.mjs';
+import { ARTIFACTS, BIPED_BIN, appUrl, cliRun, firstDifference, launch, sleep, startServer, assertLaunchedBackend } from './common.mjs';
 
 const T_TEST = 300_000;
 const T_READY = 120_000;
@@ -83,6 +84,7 @@ async function until(page, fn, arg, what, timeout = T_MAP) {
 async function waitReady(page) {
   await until(page, () => window.biped.ready() || window.biped.failure() !== null, null, 'the first frame', T_READY);
   assert.equal(await page.evaluate(() => window.biped.failure()), null);
+  await assertLaunchedBackend(page);
 }
 
 const mapDone = (page) =>
@@ -219,7 +221,7 @@ for (const backend of BACKENDS) {
         const failing = await openPage(browser, '', {
           init: () => Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: () => 2 }),
           route: (ctx) =>
-            ctx.route(/map-worker\.js\?w=1$/, (r) => r.fulfill({ status: 200, contentType: 'text/javascript', body: 'this is not javascript (' })),
+            ctx.route(/job-worker\.js\?w=1$/, (r) => r.fulfill({ status: 200, contentType: 'text/javascript', body: 'this is not javascript (' })),
         });
         const { page } = failing;
         await waitReady(page);

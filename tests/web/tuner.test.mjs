@@ -25,6 +25,7 @@ import {
   sleep,
   startServer,
   waitFor,
+  assertLaunchedBackend,
 } from './common.mjs';
 
 const T_TEST = 300_000;
@@ -50,6 +51,7 @@ after(() => server?.stop());
 async function ready(page) {
   await waitFor(page, () => window.biped.ready() || window.biped.failure() !== null, null, 'the first frame', T_READY);
   assert.equal(await page.evaluate(() => window.biped.failure()), null);
+  await assertLaunchedBackend(page);
 }
 
 /** Waits until the walk has run `secs` more seconds. */

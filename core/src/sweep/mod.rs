@@ -101,6 +101,15 @@ pub fn row_checksum(text: &str) -> String {
     format!("{:016x}", fnv1a(text.as_bytes()))
 }
 
+/// A row's line of `results.jsonl` from its JSON object `body` (one line, no newline): the
+/// object with its [`row_checksum`] as the last field. The CLI writes these; the tuner's
+/// "Download results" makes the same lines from its workers' rows.
+pub fn with_checksum(body: &str) -> String {
+    let sum = row_checksum(body);
+    let open = body.strip_suffix('}').unwrap_or(body);
+    format!("{open},\"checksum\":\"{sum}\"}}")
+}
+
 /// FNV-1a, 64 bit.
 fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;

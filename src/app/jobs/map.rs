@@ -330,11 +330,12 @@ impl Robustness {
         self.slot.failed(generation, message);
     }
 
-    /// `results.jsonl` of the map as far as it is: the rows in run order.
+    /// `results.jsonl` of the map as far as it is: the rows in run order, each with its
+    /// checksum, as `biped sweep` writes them.
     pub fn results(&self) -> String {
         let mut s = String::new();
         for r in self.slot.rows().iter().flatten() {
-            s.push_str(&r.text);
+            s.push_str(&biped_core::sweep::with_checksum(&r.text));
             s.push('\n');
         }
         s
@@ -435,7 +436,11 @@ mod tests {
         m.add_row(generation, 1, &rows[1], 0.1);
         m.add_row(generation, 0, &rows[0], 0.2);
         assert!(!m.running());
-        assert_eq!(m.results(), format!("{}\n{}\n", rows[0], rows[1]));
+        let line = |r: &str| biped_core::sweep::with_checksum(r);
+        assert_eq!(
+            m.results(),
+            format!("{}\n{}\n", line(&rows[0]), line(&rows[1]))
+        );
         let st = serde_json::to_value(crate::app::api::MapState::of(&m)).unwrap();
         assert_eq!(st["done"], 2);
         assert_eq!(st["metric"], "peak_fy");
