@@ -377,6 +377,46 @@ impl WebHandle {
         })
     }
 
+    /// Starts an auto-tune from the run shown: `spec` is the search's text (`biped tune
+    /// --spec`'s, e.g. `free=kv,h1;budget=40;seed=1;duration=6;objective=rough`) or a share link
+    /// with a `tune=` part (opened first: the search starts from its run). "" or why not.
+    pub fn tune(&self, spec: &str) -> String {
+        self.answer(|a| a.tuner.start_tune_text(spec))
+    }
+
+    /// The auto-tune as JSON ([`api::TuneState`]).
+    pub fn tune_state(&self) -> String {
+        self.with(|a| json(&api::TuneState::at(&a.tuner.tune, a.tuner.now_s())))
+            .unwrap_or_else(|| "{}".into())
+    }
+
+    /// Stops the auto-tune (Resume goes on).
+    pub fn tune_stop(&self) {
+        self.change(|a| a.tuner.tune.stop());
+    }
+
+    /// Resumes a stopped auto-tune.
+    pub fn tune_resume(&self) {
+        self.change(|a| {
+            let now = a.tuner.now_s();
+            a.tuner.tune.resume(now)
+        });
+    }
+
+    /// Makes evaluation `index` (negative: the best) the run's parameters in one undo step;
+    /// "" or why not.
+    pub fn tune_adopt(&self, index: i64) -> String {
+        let i = usize::try_from(index).ok();
+        self.answer(|a| a.tuner.adopt_tuned(i))
+    }
+
+    /// The auto-tune's evaluations so far, one JSON line each, as `biped tune --out` writes
+    /// `evaluations.jsonl`.
+    pub fn tune_evaluations(&self) -> String {
+        self.with(|a| a.tuner.tune.evaluations_jsonl())
+            .unwrap_or_default()
+    }
+
     /// The live return map as JSON ([`api::ReturnMapState`]).
     pub fn return_map_state(&self) -> String {
         self.with(|a| {

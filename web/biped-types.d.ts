@@ -445,6 +445,118 @@ notices: Array<string>,
  */
 rect: [number, number, number, number] | null, };
 
+export type TuneGeneration = { 
+/**
+ * The generation (0 = the start).
+ */
+generation: number, 
+/**
+ * Evaluations of search candidates so far.
+ */
+evaluations: number, 
+/**
+ * Best training score so far.
+ */
+best_score: number, 
+/**
+ * This generation's best.
+ */
+generation_best: number, 
+/**
+ * This generation's mean.
+ */
+generation_mean: number, };
+
+export type TuneState = { 
+/**
+ * The window is open.
+ */
+open: boolean, 
+/**
+ * A search is going on (not stopped, not done).
+ */
+running: boolean, 
+/**
+ * A stopped search can resume.
+ */
+paused: boolean, 
+/**
+ * The search is done (its budget spent and the best checked on both splits).
+ */
+done: boolean, 
+/**
+ * The optimiser's generations told so far.
+ */
+generation: number, 
+/**
+ * Evaluations of search candidates told.
+ */
+evaluations: number, 
+/**
+ * Every evaluation told (the start and the final check of the best included).
+ */
+evaluations_total: number, 
+/**
+ * The budget (search candidates).
+ */
+budget: number, 
+/**
+ * Walks of the generation being evaluated: done, total.
+ */
+walks_done: number, 
+/**
+ * Walks of the generation being evaluated.
+ */
+walks_total: number, 
+/**
+ * The start's training score.
+ */
+start_score: number | null, 
+/**
+ * The best training score.
+ */
+best_score: number | null, 
+/**
+ * The start's held-out score.
+ */
+heldout_start_score: number | null, 
+/**
+ * The best's held-out score (once the search is done).
+ */
+heldout_best_score: number | null, 
+/**
+ * The best evaluation's index.
+ */
+best_index: number | null, 
+/**
+ * The best's share-link fragment (what Adopt opens).
+ */
+best_link: string | null, 
+/**
+ * The search's own link (`tune=`): it reproduces the search.
+ */
+tune_link: string | null, 
+/**
+ * The search's text (the `tune=` part).
+ */
+spec: string | null, 
+/**
+ * Best so far, generation's best and mean, per generation.
+ */
+history: Array<TuneGeneration>, 
+/**
+ * Seconds the search has taken (its clock stops with it).
+ */
+elapsed_s: number, 
+/**
+ * Problems: a refused spec, failed walks or workers.
+ */
+notices: Array<string>, 
+/**
+ * The convergence chart on the page: x0, y0, x1, y1 (points).
+ */
+rect: [number, number, number, number] | null, };
+
 export type FixedPointInfo = { 
 /**
  * Its MSM speed, m/s.

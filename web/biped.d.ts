@@ -12,6 +12,7 @@ import type {
   PushState,
   ReturnMapState,
   State,
+  TuneState,
 } from './biped-types';
 
 export type * from './biped-types';
@@ -145,6 +146,18 @@ export interface Biped {
   push_state(): Json<PushState>;
   /** Opens the run of the largest push survived at PHASE, forward or backward. */
   push_open(phase: number, backward?: boolean): string;
+  /** Starts an auto-tune from the run shown (the search's text, or a link with tune=). */
+  tune(spec: string): string;
+  /** The auto-tune's state. */
+  tune_state(): Json<TuneState>;
+  /** Stops the auto-tune. */
+  tune_stop(): void;
+  /** Resumes a stopped auto-tune. */
+  tune_resume(): void;
+  /** Makes evaluation INDEX (default: the best) the run's parameters, one undo step. */
+  tune_adopt(index?: number): string;
+  /** The evaluations so far, as biped tune --out writes evaluations.jsonl. */
+  tune_evaluations(): string;
   /** The live return map's state. */
   return_map_state(): Json<ReturnMapState>;
   /** Did the app panic? */

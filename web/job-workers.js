@@ -6,9 +6,10 @@
 //   WebHandle.job_row(kind, generation, index, row)
 //   WebHandle.job_failed(kind, generation, message)
 //   WebHandle.job_workers(n)
-// Each kind (fixed, push, map) has one job at a time and its own generation: a new job replaces
-// the old one, its queued runs are dropped and the rows of runs in flight are ignored. An idle
-// worker takes the fixed point first, then the push test's searches, then the map's runs.
+// Each kind (fixed, push, tune, map) has one job at a time and its own generation: a new job
+// replaces the old one, its queued runs are dropped and the rows of runs in flight are ignored.
+// An idle worker takes the fixed point first, then the push test's searches, then the
+// auto-tune's walks (one generation at a time), then the map's runs.
 //
 // A worker that fails (its script cannot load, the module does not start, a run panics) is
 // retired with a notice in the page; its run goes back to the queue and the others finish the
@@ -17,7 +18,7 @@
 const WORKER = new URL('./job-worker.js', import.meta.url);
 const WASM = new URL('../pkg/biped_worker_bg.wasm', import.meta.url);
 const POLL_MS = 50;
-const ORDER = ['fixed', 'push', 'map'];
+const ORDER = ['fixed', 'push', 'tune', 'map'];
 
 export class JobPool {
   constructor(handle, size = navigator.hardwareConcurrency || 2) {

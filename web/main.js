@@ -165,6 +165,21 @@ window.biped = {
   push_state: () => call('{}', (h) => h.push_state()),
   /** Opens the run of the largest push survived at PHASE (index), forward or backward; "" or why not. */
   push_open: (phase, backward = false) => call('the app has not started', (h) => h.push_open(Number(phase), Boolean(backward))),
+  /** Starts an auto-tune (biped tune) from the run shown: SPEC is the search's text
+   * ('free=kv,h1;budget=40;seed=1;duration=6;objective=rough') or a share link with a tune=
+   * part; "" or why not. */
+  tune: (spec) => call('the app has not started', (h) => h.tune(String(spec))),
+  /** The auto-tune as JSON: running, generation, evaluations, budget, start_score, best_score,
+   * heldout_best_score, best_link, history [{generation, best_score, generation_mean, …}], notices. */
+  tune_state: () => call('{}', (h) => h.tune_state()),
+  /** Stops the auto-tune (tune_resume goes on). */
+  tune_stop: () => call(undefined, (h) => h.tune_stop()),
+  /** Resumes a stopped auto-tune. */
+  tune_resume: () => call(undefined, (h) => h.tune_resume()),
+  /** Makes evaluation INDEX (default: the best) the run's parameters, one undo step; "" or why not. */
+  tune_adopt: (index) => call('the app has not started', (h) => h.tune_adopt(index === undefined || index === null ? -1 : Number(index))),
+  /** The auto-tune's evaluations so far, as biped tune --out writes evaluations.jsonl. */
+  tune_evaluations: () => call('', (h) => h.tune_evaluations()),
   /** The live return map as JSON: pairs [v_n, v_n+1], fixed_point, status, note, rect. */
   return_map_state: () => call('{}', (h) => h.return_map_state()),
   /** Did the app panic? */

@@ -14,6 +14,7 @@ use crate::error::Error;
 use crate::preset::Preset;
 use crate::run;
 use crate::sweep::{RunRow, Sweep, SweepDef};
+use crate::tune::{self, Candidate, Problem, ScenarioResult, Spec, Split};
 use serde::{Deserialize, Serialize};
 
 /// The kinds of background job, in the order an idle worker takes them (the cheap, urgent ones
@@ -25,19 +26,22 @@ pub enum JobKind {
     Fixed,
     /// Push recovery: one run per phase and direction.
     Push,
+    /// A generation of an auto-tune: one run per scenario of every candidate.
+    Tune,
     /// A robustness map: one run per sweep run.
     Map,
 }
 
 impl JobKind {
     /// Every kind, in the order an idle worker takes them.
-    pub const ALL: [JobKind; 3] = [JobKind::Fixed, JobKind::Push, JobKind::Map];
+    pub const ALL: [JobKind; 4] = [JobKind::Fixed, JobKind::Push, JobKind::Tune, JobKind::Map];
 
     /// The kind's name on the wire (`"fixed"`, `"push"`, `"map"`).
     pub fn name(self) -> &'static str {
         match self {
             JobKind::Fixed => "fixed",
             JobKind::Push => "push",
+            JobKind::Tune => "tune",
             JobKind::Map => "map",
         }
     }
@@ -65,6 +69,14 @@ pub enum JobSpec {
         #[serde(default)]
         options: PushOptions,
     },
+    /// Every scenario of every candidate of one generation of an auto-tune (the order of
+    /// [`tune_tasks`]).
+    Tune {
+        /// The tune.
+        spec: Spec,
+        /// The generation's candidates, as the search asked for them.
+        candidates: Vec<Candidate>,
+    },
     /// Every run of a sweep.
     Map {
         /// The sweep, with its base preset.
@@ -78,9 +90,70 @@ impl JobSpec {
         match self {
             JobSpec::Fixed { .. } => JobKind::Fixed,
             JobSpec::Push { .. } => JobKind::Push,
+            JobSpec::Tune { .. } => JobKind::Tune,
             JobSpec::Map { .. } => JobKind::Map,
         }
     }
+}
+
+/// One run of a tune's generation: which candidate (its place in the list), which split, which
+/// scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TuneTask {
+    /// Index into the generation's candidates.
+    pub candidate: usize,
+    /// The split.
+    pub split: Split,
+    /// The scenario of that split.
+    pub scenario: usize,
+}
+
+/// The runs of a tune's generation in their order: for each candidate, its training scenarios,
+/// then (when it asks for them) its held-out ones. Whoever assembles the rows back into
+/// evaluations ([`tune_evaluations`]) reads them in this order.
+pub fn tune_tasks(problem: &Problem, candidates: &[Candidate]) -> Vec<TuneTask> {
+    let o = &problem.objective;
+    let mut out = Vec::new();
+    for (c, cand) in candidates.iter().enumerate() {
+        let mut split = |split: Split| {
+            out.extend((0..o.cases(split).len()).map(|scenario| TuneTask {
+                candidate: c,
+                split,
+                scenario,
+            }))
+        };
+        split(Split::Train);
+        if cand.heldout {
+            split(Split::Heldout);
+        }
+    }
+    out
+}
+
+/// The generation's evaluations from its rows, in [`tune_tasks`] order: each candidate's
+/// scenario results combined as `biped tune` combines them (the same bits).
+pub fn tune_evaluations(
+    problem: &Problem,
+    candidates: &[Candidate],
+    rows: &[ScenarioResult],
+) -> Vec<tune::Evaluation> {
+    let tasks = tune_tasks(problem, candidates);
+    candidates
+        .iter()
+        .enumerate()
+        .map(|(c, cand)| {
+            let of = |split: Split| -> Vec<ScenarioResult> {
+                tasks
+                    .iter()
+                    .zip(rows)
+                    .filter(|(t, _)| t.candidate == c && t.split == split)
+                    .map(|(_, r)| r.clone())
+                    .collect()
+            };
+            let heldout = cand.heldout.then(|| of(Split::Heldout));
+            tune::combine(problem, cand, of(Split::Train), heldout)
+        })
+        .collect()
 }
 
 /// One run's result.
@@ -91,18 +164,30 @@ pub enum JobRow {
     Fixed(QuickFixedPoint),
     /// One push search.
     Push(Search),
+    /// One scenario of a tune's candidate.
+    Tune(Box<ScenarioResult>),
     /// One sweep run: its `results.jsonl` line.
     Map(Box<RunRow>),
 }
 
+/// A tune generation's runs.
+#[derive(Debug)]
+pub struct TuneRunner {
+    problem: Problem,
+    candidates: Vec<Candidate>,
+    tasks: Vec<TuneTask>,
+}
+
 /// A job's runs, built once from its spec (the expensive preparation — the walk to the settled
-/// step of a push test, a sweep's expansion — is shared by every run).
+/// step of a push test, a sweep's expansion, a tune's objective — is shared by every run).
 #[derive(Debug)]
 pub enum Runner {
     /// The fixed point of a preset.
     Fixed(Box<Preset>),
     /// Push recovery, prepared.
     Push(Box<Prepared>),
+    /// A tune generation.
+    Tune(Box<TuneRunner>),
     /// A sweep, expanded.
     Map(Box<Sweep>),
 }
@@ -116,6 +201,15 @@ impl Runner {
                 let p = run::resolve(link)?;
                 Runner::Push(Box::new(push::prepare(&p, options)?))
             }
+            JobSpec::Tune { spec, candidates } => {
+                let problem = Problem::new(spec)?;
+                let tasks = tune_tasks(&problem, candidates);
+                Runner::Tune(Box::new(TuneRunner {
+                    problem,
+                    candidates: candidates.clone(),
+                    tasks,
+                }))
+            }
             JobSpec::Map { sweep } => Runner::Map(Box::new(Sweep::new(sweep)?)),
         })
     }
@@ -125,6 +219,7 @@ impl Runner {
         match self {
             Runner::Fixed(_) => JobKind::Fixed,
             Runner::Push(_) => JobKind::Push,
+            Runner::Tune(_) => JobKind::Tune,
             Runner::Map(_) => JobKind::Map,
         }
     }
@@ -134,6 +229,7 @@ impl Runner {
         match self {
             Runner::Fixed(_) => 1,
             Runner::Push(p) => 2 * p.options().phases,
+            Runner::Tune(t) => t.tasks.len(),
             Runner::Map(s) => s.runs(),
         }
     }
@@ -157,6 +253,15 @@ impl Runner {
                     Direction::Backward
                 };
                 JobRow::Push(push::search(p, index / 2, dir)?)
+            }
+            Runner::Tune(t) => {
+                let task = t.tasks[index];
+                JobRow::Tune(Box::new(tune::evaluate_scenario(
+                    &t.problem,
+                    &t.candidates[task.candidate],
+                    task.split,
+                    task.scenario,
+                )))
             }
             Runner::Map(s) => JobRow::Map(Box::new(s.run(index))),
         })
@@ -187,6 +292,47 @@ mod tests {
         for k in JobKind::ALL {
             assert_eq!(JobKind::from_name(k.name()), Some(k));
         }
+    }
+
+    #[test]
+    fn a_generation_in_scenario_runs_evaluates_as_the_cli_does() {
+        let spec = Spec::parse(
+            "free=kv:0.3:2;objective=map=vdes=0.5,0.9;duration=2;budget=3;popsize=2;seed=3",
+            "paper",
+        )
+        .unwrap();
+        let mut search = tune::Search::new(&spec).unwrap();
+        let mut gen = 0;
+        while !search.done() {
+            let candidates = search.ask().unwrap();
+            if candidates.is_empty() {
+                break;
+            }
+            let job = JobSpec::Tune {
+                spec: spec.clone(),
+                candidates: candidates.clone(),
+            };
+            let r = Runner::new(&job).unwrap();
+            // The runs as a worker would do them, in any order, put back in theirs.
+            let mut rows: Vec<Option<ScenarioResult>> = vec![None; r.runs()];
+            for i in (0..r.runs()).rev() {
+                let JobRow::Tune(s) = r.run(i).unwrap() else {
+                    panic!("not a tune row")
+                };
+                rows[i] = Some(*s);
+            }
+            let rows: Vec<ScenarioResult> = rows.into_iter().map(Option::unwrap).collect();
+            let problem = Problem::new(&spec).unwrap();
+            let evals = tune_evaluations(&problem, &candidates, &rows);
+            let direct: Vec<tune::Evaluation> = candidates
+                .iter()
+                .map(|c| tune::evaluate(&problem, c))
+                .collect();
+            assert_eq!(evals, direct, "generation {gen}");
+            search.tell(&evals).unwrap();
+            gen += 1;
+        }
+        assert!(gen >= 3, "start, a generation, the best's check: {gen}");
     }
 
     #[test]

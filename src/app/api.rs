@@ -8,6 +8,7 @@ use super::command::Command;
 use super::jobs::map::Robustness;
 use super::jobs::push_test::PushTest;
 use super::jobs::return_map::{pairs, Fixed, ReturnMap};
+use super::jobs::tune::AutoTune;
 use super::tuner::{share_fragment, Tuner};
 use biped_core::compare::Comparison;
 use biped_core::events::Action;
@@ -573,6 +574,119 @@ pub struct PushPhase {
     pub link_backward: String,
 }
 
+/// One generation of an auto-tune: the best so far, the generation's best and mean.
+#[derive(Clone, Debug, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
+pub struct TuneGeneration {
+    /// The generation (0 = the start).
+    pub generation: usize,
+    /// Evaluations of search candidates so far.
+    pub evaluations: usize,
+    /// Best training score so far.
+    pub best_score: f64,
+    /// This generation's best.
+    pub generation_best: f64,
+    /// This generation's mean.
+    pub generation_mean: f64,
+}
+
+/// `window.biped.tune_state()`.
+#[derive(Clone, Debug, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
+pub struct TuneState {
+    /// The window is open.
+    pub open: bool,
+    /// A search is going on (not stopped, not done).
+    pub running: bool,
+    /// A stopped search can resume.
+    pub paused: bool,
+    /// The search is done (its budget spent and the best checked on both splits).
+    pub done: bool,
+    /// The optimiser's generations told so far.
+    pub generation: usize,
+    /// Evaluations of search candidates told.
+    pub evaluations: usize,
+    /// Every evaluation told (the start and the final check of the best included).
+    pub evaluations_total: usize,
+    /// The budget (search candidates).
+    pub budget: usize,
+    /// Walks of the generation being evaluated: done, total.
+    pub walks_done: usize,
+    /// Walks of the generation being evaluated.
+    pub walks_total: usize,
+    /// The start's training score.
+    pub start_score: Option<f64>,
+    /// The best training score.
+    pub best_score: Option<f64>,
+    /// The start's held-out score.
+    pub heldout_start_score: Option<f64>,
+    /// The best's held-out score (once the search is done).
+    pub heldout_best_score: Option<f64>,
+    /// The best evaluation's index.
+    pub best_index: Option<usize>,
+    /// The best's share-link fragment (what Adopt opens).
+    pub best_link: Option<String>,
+    /// The search's own link (`tune=`): it reproduces the search.
+    pub tune_link: Option<String>,
+    /// The search's text (the `tune=` part).
+    pub spec: Option<String>,
+    /// Best so far, generation's best and mean, per generation.
+    pub history: Vec<TuneGeneration>,
+    /// Seconds the search has taken (its clock stops with it).
+    pub elapsed_s: f64,
+    /// Problems: a refused spec, failed walks or workers.
+    pub notices: Vec<String>,
+    /// The convergence chart on the page: x0, y0, x1, y1 (points).
+    pub rect: Option<[f32; 4]>,
+}
+
+impl TuneState {
+    /// The state of `t`, its clock read at `now` (s, the tuner's).
+    pub fn at(t: &AutoTune, now: f64) -> Self {
+        let r = t.result();
+        let (walks_done, walks_total) = t.progress();
+        let history = t
+            .search()
+            .map(|s| {
+                s.history()
+                    .iter()
+                    .map(|g| TuneGeneration {
+                        generation: g.generation,
+                        evaluations: g.evaluations,
+                        best_score: g.best_score,
+                        generation_best: g.generation_best,
+                        generation_mean: g.generation_mean,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        Self {
+            open: t.open,
+            running: t.running(),
+            paused: t.paused(),
+            done: r.as_ref().is_some_and(|r| r.done),
+            generation: r.as_ref().map_or(0, |r| r.generations),
+            evaluations: r.as_ref().map_or(0, |r| r.evaluations),
+            evaluations_total: t.evaluations().len(),
+            budget: t.search().map_or(t.settings.budget, |s| s.spec().budget),
+            walks_done,
+            walks_total,
+            start_score: r.as_ref().and_then(|r| r.start_score),
+            best_score: r.as_ref().and_then(|r| r.best_score),
+            heldout_start_score: r.as_ref().and_then(|r| r.heldout_start_score),
+            heldout_best_score: r.as_ref().and_then(|r| r.heldout_best_score),
+            best_index: r.as_ref().and_then(|r| r.best_index),
+            best_link: r.as_ref().and_then(|r| r.best_link.clone()),
+            tune_link: r.as_ref().map(|r| r.tune_link.clone()),
+            spec: t.search().map(|s| s.spec().to_text()),
+            history,
+            elapsed_s: if t.search().is_some() { t.took_s(now) } else { 0.0 },
+            notices: t.notices(),
+            rect: t.drawn,
+        }
+    }
+}
+
 /// `window.biped.push_state()`.
 #[derive(Clone, Debug, Serialize)]
 #[cfg_attr(test, derive(ts_rs::TS))]
@@ -803,6 +917,8 @@ mod tests {
             MapState::decl(),
             PushPhase::decl(),
             PushState::decl(),
+            TuneGeneration::decl(),
+            TuneState::decl(),
             FixedPointInfo::decl(),
             ReturnMapState::decl(),
             LibraryRun::decl(),

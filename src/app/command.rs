@@ -40,6 +40,8 @@ pub enum Command {
     ToggleMap,
     /// Open or close the push test.
     TogglePushTest,
+    /// Open or close the auto-tune.
+    ToggleTune,
 }
 
 /// A key that triggers a command.
@@ -88,6 +90,7 @@ impl Command {
         Command::ToggleParams,
         Command::ToggleMap,
         Command::TogglePushTest,
+        Command::ToggleTune,
         Command::ToggleHelp,
         Command::ToggleShortcuts,
         Command::CloseOverlays,
@@ -112,6 +115,7 @@ impl Command {
             Command::CloseOverlays => "close_overlays",
             Command::ToggleMap => "toggle_map",
             Command::TogglePushTest => "toggle_push_test",
+            Command::ToggleTune => "toggle_tune",
         }
     }
 
@@ -140,6 +144,7 @@ impl Command {
             Command::CloseOverlays => "Close",
             Command::ToggleMap => "Robustness map",
             Command::TogglePushTest => "Push test",
+            Command::ToggleTune => "Auto-tune",
         }
     }
 
@@ -162,6 +167,7 @@ impl Command {
             Command::CloseOverlays => "close help, sheet or drawer; leave a field",
             Command::ToggleMap => "the outcome over a grid of two parameters around this preset, computed in the background (its own window)",
             Command::TogglePushTest => "the largest push at the torso survived at each phase of a step (biped push-recovery), computed in the background (its own window)",
+            Command::ToggleTune => "search the gains for an objective with CMA-ES (biped tune), computed in the background; adopt the best as the run (its own window)",
         }
     }
 
@@ -187,7 +193,8 @@ impl Command {
             Command::CopyLink
             | Command::DownloadCsv
             | Command::ToggleMap
-            | Command::TogglePushTest => &[],
+            | Command::TogglePushTest
+            | Command::ToggleTune => &[],
         }
     }
 
@@ -248,6 +255,7 @@ impl Command {
             Command::TogglePlots => Some(t.view.show_plots),
             Command::ToggleMap => Some(t.map.open),
             Command::TogglePushTest => Some(t.push.open),
+            Command::ToggleTune => Some(t.tune.open),
             Command::ToggleHelp => Some(t.view.help),
             Command::ToggleShortcuts => Some(t.view.shortcuts),
             _ => None,
@@ -285,6 +293,7 @@ impl Command {
             Command::CloseOverlays => t.view.close_overlays(),
             Command::ToggleMap => t.map.open = !t.map.open,
             Command::TogglePushTest => t.push.open = !t.push.open,
+            Command::ToggleTune => t.tune.open = !t.tune.open,
         }
     }
 }

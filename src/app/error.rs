@@ -71,6 +71,7 @@ pub fn job_label(kind: JobKind) -> &'static str {
         JobKind::Fixed => "fixed point",
         JobKind::Push => "push test",
         JobKind::Map => "map",
+        JobKind::Tune => "auto-tune",
     }
 }
 

@@ -5,7 +5,9 @@
 //! methods and [`crate::app::command::Command`]s; the JS API (`crate::web`) does the same.
 
 use super::error::{AppError, AppResult};
-use super::jobs::{map::Robustness, push_test::PushTest, return_map::ReturnMap, Request};
+use super::jobs::{
+    map::Robustness, push_test::PushTest, return_map::ReturnMap, tune::AutoTune, Request,
+};
 use super::session::download;
 use super::session::driver::Driver;
 use super::session::export::CsvExport;
@@ -16,7 +18,8 @@ use super::session::recording;
 use super::session::view::View;
 use biped_core::jobs::JobKind;
 use biped_core::preset::{
-    builtin, comparison_fragment, fragment, map_part, parse_link, Notice, Preset, MAP_KEY,
+    builtin, comparison_fragment, fragment, map_part, parse_link, tune_part, Notice, Preset,
+    MAP_KEY, TUNE_KEY,
 };
 use std::collections::BTreeMap;
 use web_time::Instant;
@@ -67,6 +70,8 @@ pub struct Tuner {
     pub push: PushTest,
     /// The live return map's fixed point.
     pub return_map: ReturnMap,
+    /// The auto-tune (its own window).
+    pub tune: AutoTune,
     /// The runs kept to compare with.
     pub library: Library,
     /// Text to put on the clipboard (the UI does, next frame).
@@ -133,6 +138,7 @@ impl Tuner {
             map,
             push: PushTest::default(),
             return_map: ReturnMap::default(),
+            tune: AutoTune::default(),
             library,
             clipboard: None,
             started: Instant::now(),
@@ -144,6 +150,10 @@ impl Tuner {
             csv_reads: BTreeMap::new(),
             next_read: 1,
         };
+        t.start_tune_from_link(&frag);
+        if !t.notices.is_empty() && t.pasted.is_none() {
+            t.pasted = Some(frag.clone());
+        }
         let applied = t.full_fragment();
         if t.pasted.is_some() {
             t.url.applied(&applied);
@@ -155,14 +165,79 @@ impl Tuner {
 
     // --- Links ----------------------------------------------------------------------------
 
-    /// The fragment of what is shown: the run (with run A when one is pinned), and the map's
-    /// settings when it is open.
+    /// The fragment of what is shown: the run (with run A when one is pinned), the map's
+    /// settings when it is open, and the auto-tune's search while its window is open on the run
+    /// it started from (a link is one run: after Adopt the run is another one, whose link
+    /// would start a different search).
     pub fn full_fragment(&self) -> String {
         let mut f = share_fragment(&self.driver);
         if let Some(m) = self.map.link_part() {
             f.push_str(&format!("&{MAP_KEY}={m}"));
         }
+        if let Some(t) = self.tune.link_part(&self.driver.preset().without_events()) {
+            f.push_str(&format!("&{TUNE_KEY}={t}"));
+        }
         f
+    }
+
+    /// Starts the search a link's `tune=` part describes, from the link's run; a refused one
+    /// is a notice.
+    fn start_tune_from_link(&mut self, text: &str) {
+        let Some(part) = tune_part(text) else {
+            return;
+        };
+        let start = fragment(&self.driver.preset().without_events());
+        let now = self.now_s();
+        let r = biped_core::tune::Spec::parse(&part, &start)
+            .map_err(|e| AppError::job(JobKind::Tune, e))
+            .and_then(|spec| self.tune.start(&spec, now));
+        if let Err(e) = r {
+            self.notices.push(Notice {
+                key: TUNE_KEY.into(),
+                message: e.to_string(),
+            });
+        }
+    }
+
+    /// Starts an auto-tune of the window's settings from the current run (its events left
+    /// out: a tune is of the run's parameters).
+    pub fn start_tune(&mut self) -> AppResult<()> {
+        let spec = self.tune.settings.spec(self.driver.preset());
+        let now = self.now_s();
+        self.tune.start(&spec, now)?;
+        self.force_entry = true;
+        Ok(())
+    }
+
+    /// Starts an auto-tune from a text (the JS API): the search's own text, from the current
+    /// run (its events left out), or a share link with a `tune=` part, opened first so the
+    /// search starts from its run.
+    pub fn start_tune_text(&mut self, text: &str) -> AppResult<()> {
+        if text.contains(&format!("{TUNE_KEY}=")) {
+            self.open_link(text);
+            return match self.notices.iter().find(|n| n.key == TUNE_KEY) {
+                Some(n) => Err(AppError::job(JobKind::Tune, &n.message)),
+                None if self.tune.search().is_none() => {
+                    Err(AppError::job(JobKind::Tune, "the link has no search"))
+                }
+                None => Ok(()),
+            };
+        }
+        let start = fragment(&self.driver.preset().without_events());
+        let spec = biped_core::tune::Spec::parse(text, &start)
+            .map_err(|e| AppError::job(JobKind::Tune, e))?;
+        let now = self.now_s();
+        self.tune.start(&spec, now)?;
+        self.force_entry = true;
+        Ok(())
+    }
+
+    /// Opens evaluation `index` of the auto-tune (the best without one) as the current run:
+    /// one history entry, so Undo returns to the run before.
+    pub fn adopt_tuned(&mut self, index: Option<usize>) -> AppResult<()> {
+        let link = self.tune.adopt_link(index)?;
+        self.open_link(&link);
+        Ok(())
     }
 
     /// The share link of what is loaded (with run A when one is pinned, and the map's settings
@@ -231,6 +306,9 @@ impl Tuner {
             }
             None => self.map.open = false,
         }
+        if tune_part(text).is_some() {
+            self.start_tune_from_link(text);
+        }
         self.pasted = (!self.notices.is_empty()).then(|| text.to_string());
     }
 
@@ -256,7 +334,8 @@ impl Tuner {
             return;
         };
         let parsed = parse_link(&frag);
-        let same_map = map_part(&frag) == self.map.link_part();
+        let same_map = map_part(&frag) == self.map.link_part()
+            && tune_part(&frag) == self.tune.link_part(&parsed.preset.without_events());
         let same_a = parsed.compare.as_ref().map(fragment)
             == self.driver.pinned().map(|p| fragment(&p.preset));
         if same_map
@@ -424,6 +503,7 @@ impl Tuner {
         self.return_map
             .take_request()
             .or_else(|| self.push.take_request())
+            .or_else(|| self.tune.take_request())
             .or_else(|| self.map.take_request())
     }
 
@@ -434,6 +514,7 @@ impl Tuner {
             JobKind::Map => self.map.add_row(generation, index, row, now),
             JobKind::Push => self.push.add_row(generation, index, row, now),
             JobKind::Fixed => self.return_map.add_row(generation, index, row, now),
+            JobKind::Tune => self.tune.add_row(generation, index, row, now),
         }
     }
 
@@ -444,12 +525,16 @@ impl Tuner {
             JobKind::Map => self.map.worker_failed(generation, message),
             JobKind::Push => self.push.failed(generation, message),
             JobKind::Fixed => self.return_map.failed(generation, message),
+            JobKind::Tune => self.tune.failed(generation, message),
         }
     }
 
     /// Whether a job is computing (the frame repaints to take its rows).
     pub fn jobs_running(&self) -> bool {
-        self.map.running() || self.push.running() || self.return_map.computing()
+        self.map.running()
+            || self.push.running()
+            || self.return_map.computing()
+            || self.tune.running()
     }
 
     fn jobs_tick(&mut self) {
@@ -458,6 +543,13 @@ impl Tuner {
         self.map.tick(now, &preset);
         self.push.tick(now);
         self.return_map.tick(now, &preset);
+        self.tune.tick(now);
+        if let Some(best) = self.tune.best_to_show() {
+            let parsed = parse_link(&best);
+            if let Err(e) = self.driver.pin_preset(parsed.preset) {
+                self.messages.warn(format!("the best cannot be shown as A: {e}"));
+            }
+        }
         if let Some(c) = self.map.open_request.take() {
             if let Err(e) = self.open_map_cell(c) {
                 self.messages.warn(e.to_string());

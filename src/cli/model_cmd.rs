@@ -86,7 +86,9 @@ pub fn run(a: ModelArgs) -> Result<(), CliError> {
         let p = biped_core::preset::builtin("paper").expect("the paper preset is built in");
         let text = biped_core::mjcf::mjcf(&p.body, p.sim.torque_limit, p.sim.dt)
             .map_err(|e| CliError::input("--mjcf: ", e))?;
-        std::fs::write(path, &text).map_err(|e| CliError::io("write", path, e))?;
+        std::fs::write(path, &text).map_err(|e| {
+            CliError::flag("--mjcf", format!("cannot write {}: {e}", path.display()))
+        })?;
         out["mjcf"] = path.display().to_string().into();
         out["mjcf_bytes"] = text.len().into();
     }

@@ -128,6 +128,12 @@ pub fn reflect(y: f64) -> f64 {
     }
 }
 
+/// The registry's parameters that can be free (those [`Problem::new`] takes for an objective
+/// that sets none of them): the list the tuner's window picks from.
+pub fn tunable_params() -> impl Iterator<Item = &'static Param> {
+    PARAMS.iter().filter(|p| not_tunable(p, &[]).is_none())
+}
+
 /// Why a key cannot be free, if it cannot (module docs).
 fn not_tunable(p: &'static Param, objective_keys: &[String]) -> Option<String> {
     let why = match (p.key, p.group, p.kind) {

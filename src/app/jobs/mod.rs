@@ -1,6 +1,6 @@
 //! The tuner's background work, one job system for every kind: the robustness map
-//! ([`map`]), the push test ([`push_test`]), the live return map's fixed point ([`return_map`]).
-//! No UI here (the windows are `ui::views`), no simulation of its own: a job is a core
+//! ([`map`]), the push test ([`push_test`]), the live return map's fixed point
+//! ([`return_map`]), the auto-tune ([`tune`]). No UI here (the windows are `ui::views`), no simulation of its own: a job is a core
 //! [`JobSpec`] whose runs the core's [`biped_core::jobs::Runner`] computes — in the page's Web
 //! Workers (a core-only WebAssembly module, `web/job-workers.js`) or on the desktop's threads
 //! ([`pool`]) — and each kind keeps its job in a [`Slot`]: the generation that tells a current
@@ -17,6 +17,7 @@ pub mod map;
 pub mod pool;
 pub mod push_test;
 pub mod return_map;
+pub mod tune;
 
 use crate::app::error::AppError;
 use biped_core::jobs::{JobKind, JobSpec};

@@ -72,6 +72,9 @@ impl Screen {
         if let Some(r) = views::push_test::window_ui(ui.ctx(), t) {
             self.report.region("push window", r);
         }
+        if let Some(r) = views::tune::window_ui(ui.ctx(), t) {
+            self.report.region("tune window", r);
+        }
         changes.dragging
     }
 

@@ -109,6 +109,7 @@ impl Screen {
             button_ui(ui, t, Command::TogglePlots, None);
             button_ui(ui, t, Command::ToggleMap, None);
             button_ui(ui, t, Command::TogglePushTest, None);
+            button_ui(ui, t, Command::ToggleTune, None);
             if full {
                 button_ui(ui, t, Command::ToggleShortcuts, None);
                 button_ui(ui, t, Command::ToggleHelp, None);
@@ -172,6 +173,7 @@ impl Screen {
                     Command::TogglePlots,
                     Command::ToggleMap,
                     Command::TogglePushTest,
+                    Command::ToggleTune,
                     Command::ToggleShortcuts,
                     Command::ToggleHelp,
                 ],
