@@ -64,3 +64,6 @@ step "web: robustness map in Web Workers (WebGPU, WebGL2)"
 
 step "web: push test and live return map (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 analysis.test.mjs)
+
+step "web: auto-tune in the page: a search in the workers, the CLI's evaluations, Adopt, Stop/Resume (WebGPU, WebGL2)"
+(cd tests/web && node --test --test-concurrency=1 tune.test.mjs)

@@ -297,7 +297,7 @@ mod tests {
     #[test]
     fn a_generation_in_scenario_runs_evaluates_as_the_cli_does() {
         let spec = Spec::parse(
-            "free=kv:0.3:2;objective=map=vdes=0.5,0.9;duration=2;budget=3;popsize=2;seed=3",
+            "free=kv:0.3:2;duration=2;budget=3;popsize=2;seed=3;objective=map=vdes=0.5,0.9",
             "paper",
         )
         .unwrap();

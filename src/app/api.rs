@@ -680,7 +680,11 @@ impl TuneState {
             tune_link: r.as_ref().map(|r| r.tune_link.clone()),
             spec: t.search().map(|s| s.spec().to_text()),
             history,
-            elapsed_s: if t.search().is_some() { t.took_s(now) } else { 0.0 },
+            elapsed_s: if t.search().is_some() {
+                t.took_s(now)
+            } else {
+                0.0
+            },
             notices: t.notices(),
             rect: t.drawn,
         }

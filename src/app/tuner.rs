@@ -547,7 +547,8 @@ impl Tuner {
         if let Some(best) = self.tune.best_to_show() {
             let parsed = parse_link(&best);
             if let Err(e) = self.driver.pin_preset(parsed.preset) {
-                self.messages.warn(format!("the best cannot be shown as A: {e}"));
+                self.messages
+                    .warn(format!("the best cannot be shown as A: {e}"));
             }
         }
         if let Some(c) = self.map.open_request.take() {

@@ -486,8 +486,8 @@ fn convergence(
 }
 
 fn read_state(path: &Path) -> Result<Search, CliError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| CliError::io("read the state", path, e))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::flag("--state", format!("cannot read {}: {e}", path.display())))?;
     serde_json::from_str(&text).map_err(|e| {
         CliError::flag(
             "--state",

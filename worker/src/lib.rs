@@ -164,6 +164,6 @@ mod tests {
         assert!(s["trace_hash"].is_string(), "{s}");
         let e: serde_json::Value = serde_json::from_str(&core_run("v=1&kv=x", 1.0)).unwrap();
         assert!(e["error"].as_str().unwrap().contains("kv"));
-        assert!(core_csv("paper", 0.01).starts_with("t_s"));
+        assert!(core_csv("paper", 0.01).starts_with("time_s,"));
     }
 }

@@ -69,7 +69,10 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Self {
-            free: vec![FreeDef::parse("kv").expect("a key"), FreeDef::parse("h1").expect("a key")],
+            free: vec![
+                FreeDef::parse("kv").expect("a key"),
+                FreeDef::parse("h1").expect("a key"),
+            ],
             objective: "rough".into(),
             budget: DEFAULT_BUDGET,
             seed: 1,
@@ -186,7 +189,8 @@ impl AutoTune {
                 );
             }
             Err(e) => {
-                self.refused.push(AppError::job(JobKind::Tune, e).to_string());
+                self.refused
+                    .push(AppError::job(JobKind::Tune, e).to_string());
                 self.finished_s = Some(now);
             }
         }
@@ -223,7 +227,8 @@ impl AutoTune {
             .collect();
         let evals = tune_evaluations(problem, &self.candidates, &rows);
         if let Err(e) = search.tell(&evals) {
-            self.refused.push(AppError::job(JobKind::Tune, e).to_string());
+            self.refused
+                .push(AppError::job(JobKind::Tune, e).to_string());
             self.finished_s = Some(now);
             return;
         }
@@ -393,12 +398,19 @@ mod tests {
         let mut cli = Search::new(&spec).unwrap();
         let mut all = Vec::new();
         cli.run(|e| all.push(e.clone())).unwrap();
-        assert_eq!(t.evaluations(), &all[..], "the same evaluations, bit for bit");
+        assert_eq!(
+            t.evaluations(),
+            &all[..],
+            "the same evaluations, bit for bit"
+        );
         assert_eq!(t.result(), Some(cli.result()));
         assert_eq!(Some(t.adopt_link(None).unwrap()), cli.result().best_link);
         let last = all.last().unwrap();
         assert_eq!(t.adopt_link(Some(last.index)).unwrap(), last.link);
-        let lines: Vec<String> = all.iter().map(|e| serde_json::to_string(e).unwrap()).collect();
+        let lines: Vec<String> = all
+            .iter()
+            .map(|e| serde_json::to_string(e).unwrap())
+            .collect();
         assert_eq!(t.evaluations_jsonl(), lines.join("\n") + "\n");
         assert!(t.adopt_link(Some(999)).is_err());
     }

@@ -51,7 +51,9 @@ pub fn window_ui(ctx: &egui::Context, t: &mut Tuner) -> Option<egui::Rect> {
                 .small(),
             );
             let editable = !tune.running();
-            ui.add_enabled_ui(editable, |ui| settings_ui(ui, &mut tune.settings, &map_text));
+            ui.add_enabled_ui(editable, |ui| {
+                settings_ui(ui, &mut tune.settings, &map_text)
+            });
             controls_ui(ui, tune, &mut asked);
             for n in tune.notices() {
                 ui.label(RichText::new(n).color(pal.notice));
@@ -167,9 +169,17 @@ fn free_list_ui(ui: &mut egui::Ui, free: &mut Vec<FreeDef>) {
                 let mut lo = f.lo.unwrap_or(s_lo);
                 let mut hi = f.hi.unwrap_or(s_hi);
                 let speed = (p.max - p.min).abs().max(1e-9) * 1e-3;
-                ui.add(egui::DragValue::new(&mut lo).range(p.min..=p.max).speed(speed));
+                ui.add(
+                    egui::DragValue::new(&mut lo)
+                        .range(p.min..=p.max)
+                        .speed(speed),
+                );
                 ui.label("…");
-                ui.add(egui::DragValue::new(&mut hi).range(p.min..=p.max).speed(speed));
+                ui.add(
+                    egui::DragValue::new(&mut hi)
+                        .range(p.min..=p.max)
+                        .speed(speed),
+                );
                 ui.label(p.unit);
                 f.lo = Some(lo);
                 f.hi = Some(hi);
@@ -240,7 +250,9 @@ fn controls_ui(ui: &mut egui::Ui, tune: &mut AutoTune, asked: &mut Asked) {
         };
         if ui
             .button(label)
-            .on_hover_text("From the current run's parameters (its events left out); the walker keeps walking")
+            .on_hover_text(
+                "From the current run's parameters (its events left out); the walker keeps walking",
+            )
             .clicked()
         {
             asked.start = true;
@@ -319,7 +331,11 @@ fn convergence_ui(ui: &mut egui::Ui, tune: &mut AutoTune, pal: &Palette) {
         .x_axis_label("generation")
         .y_axis_label("score")
         .show(ui, |p| {
-            p.line(Line::new("best so far", best).color(pal.series[0]).width(2.0));
+            p.line(
+                Line::new("best so far", best)
+                    .color(pal.series[0])
+                    .width(2.0),
+            );
             p.line(Line::new("generation's best", gbest).color(pal.series[1]));
             p.line(Line::new("generation's mean", mean).color(pal.series[2]));
             if let Some(r) = &r {
@@ -374,11 +390,22 @@ fn axes(tune: &AutoTune) -> Vec<Axis> {
         },
         Axis {
             name: "|MSM speed error| (m/s, mean)".into(),
-            value: Box::new(|e| mean(e.scenarios.iter().filter_map(|s| s.msm_error_mps.map(f64::abs)))),
+            value: Box::new(|e| {
+                mean(
+                    e.scenarios
+                        .iter()
+                        .filter_map(|s| s.msm_error_mps.map(f64::abs)),
+                )
+            }),
         },
         Axis {
             name: "|θtor| max (rad)".into(),
-            value: Box::new(|e| e.scenarios.iter().map(|s| s.torso_max_abs_rad).reduce(f64::max)),
+            value: Box::new(|e| {
+                e.scenarios
+                    .iter()
+                    .map(|s| s.torso_max_abs_rad)
+                    .reduce(f64::max)
+            }),
         },
     ];
     for f in &tune.settings.free {
@@ -479,7 +506,9 @@ fn evaluations_ui(ui: &mut egui::Ui, tune: &AutoTune, asked: &mut Asked) {
                         .values
                         .0
                         .iter()
-                        .map(|(k, v)| format!("{k}={}", param(k).map_or(v.to_string(), |p| p.format(*v))))
+                        .map(|(k, v)| {
+                            format!("{k}={}", param(k).map_or(v.to_string(), |p| p.format(*v)))
+                        })
                         .collect();
                     ui.label(
                         RichText::new(format!(
