@@ -67,3 +67,6 @@ step "web: push test and live return map (WebGPU, WebGL2)"
 
 step "web: auto-tune in the page: a search in the workers, the CLI's evaluations, Adopt, Stop/Resume (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 tune.test.mjs)
+
+step "web: Record: a WebM video of the canvas (WebGPU, WebGL2)"
+(cd tests/web && node --test --test-concurrency=1 record.test.mjs)

@@ -417,6 +417,41 @@ impl WebHandle {
             .unwrap_or_default()
     }
 
+    /// Wants a video recording of the window (`on`) or none: the page's recorder
+    /// (`web/recorder.js`) follows the wish.
+    pub fn record(&self, on: bool) {
+        self.change(|a| a.tuner.video.set(on, &mut a.tuner.messages));
+    }
+
+    /// Whether a recording is wanted (Record in the toolbar, or `record(true)`).
+    pub fn record_wanted(&self) -> bool {
+        self.with(|a| a.tuner.video.wanted).unwrap_or(false)
+    }
+
+    /// The recording's file name: the preset and the walk's time at the start, so recordings
+    /// of one session keep apart.
+    pub fn record_name(&self) -> String {
+        self.with(|a| {
+            let d = &a.tuner.driver;
+            format!(
+                "biped-{}-t{:.0}s.webm",
+                d.preset().base,
+                d.head().walker().time()
+            )
+        })
+        .unwrap_or_else(|| "biped.webm".into())
+    }
+
+    /// The page's recorder reports: recording or not, bytes so far, a problem ("" when none),
+    /// the size of a file just saved (negative: none).
+    pub fn record_report(&self, active: bool, bytes: f64, error: &str, saved: f64) {
+        self.change(|a| {
+            a.tuner
+                .video
+                .report(active, bytes, error, saved, &mut a.tuner.messages)
+        });
+    }
+
     /// The live return map as JSON ([`api::ReturnMapState`]).
     pub fn return_map_state(&self) -> String {
         self.with(|a| {

@@ -169,6 +169,18 @@ messages: Array<MessageInfo>,
  */
 exporting: number | null, 
 /**
+ * A video recording is wanted (Record, `record(true)`).
+ */
+video_recording: boolean, 
+/**
+ * The page's recorder is recording: the video's bytes so far.
+ */
+video_bytes: number | null, 
+/**
+ * The size of the last video saved, bytes.
+ */
+video_saved_bytes: number | null, 
+/**
  * Mean time between frames, ms.
  */
 frame_ms: number, 

@@ -84,6 +84,8 @@ export interface Biped {
   csv(): Promise<string>;
   /** Starts "Download CSV". */
   downloadCsv(): void;
+  /** Record a WebM video of the window (true) or stop and save it (false): 0 once recording, the file's size once saved. */
+  record(on?: boolean): Promise<number>;
   /** Show or hide the live plots. */
   plots(on?: boolean): void;
   /** What the last frame drew. */

@@ -6,6 +6,7 @@
 // page, with the details in the console.
 
 import { JobPool } from './job-workers.js';
+import { Recorder } from './recorder.js';
 
 const GLUE = new URL('../pkg/biped.js', import.meta.url).href;
 const PANIC_POLL_MS = 500;
@@ -42,6 +43,8 @@ let started = false;
 let rendererChoice = null;
 let failure = null;
 let pool = null;
+/** @type {Recorder | null} */
+let recorder = null;
 
 function fail(kind, title, detail, hint, err) {
   if (failure) {
@@ -94,6 +97,12 @@ window.biped = {
   csv: () => readCsv(),
   /** Starts "Download CSV" (the file is formatted over the next frames; state().exporting). */
   downloadCsv: () => call(undefined, (h) => h.download_csv()),
+  /**
+   * Record (true, the default): a WebM video of the window as drawn, from now; resolves to 0 once
+   * recording, or rejects with why not. Stop (false): the file is saved (downloaded); resolves to
+   * its size in bytes (0 when nothing was recording). The toolbar's Record does the same.
+   */
+  record: (on = true) => setRecording(Boolean(on)),
   /** Show (true, the default) or hide (false) the live plots. */
   plots: (on = true) => call(undefined, (h) => h.plots(Boolean(on))),
   /**
@@ -187,6 +196,44 @@ window.biped = {
   /** Why the page could not start or stopped ({kind, title, detail}), or null. */
   failure: () => failure,
 };
+
+// Record: the app holds the wish (its Record command, or record() here); the recorder follows it
+// once a frame and reports back what it does, so the toolbar, the status line and state() agree.
+function followRecorder() {
+  const tick = () => {
+    if (failure || !recorder) return;
+    const wanted = call(false, (h) => h.record_wanted());
+    if (wanted && !recorder.active) {
+      const why = recorder.start(call('biped.webm', (h) => h.record_name()));
+      if (why) call(undefined, (h) => h.record_report(false, 0, why, -1));
+    } else if (!wanted && recorder.active) {
+      recorder.stop();
+    }
+    if (recorder.active) call(undefined, (h) => h.record_report(true, recorder.bytes, '', -1));
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+
+/** @param {boolean} on */
+async function setRecording(on) {
+  if (!handle || !started || !recorder) throw new Error('the app has not started');
+  const rec = recorder;
+  if (!on) {
+    const done = rec.stopped();
+    call(undefined, (h) => h.record(false));
+    rec.stop();
+    return done;
+  }
+  if (rec.active) return 0;
+  call(undefined, (h) => h.record(true));
+  const why = rec.start(call('biped.webm', (h) => h.record_name()));
+  if (why) {
+    call(undefined, (h) => h.record_report(false, 0, why, -1));
+    throw new Error(why);
+  }
+  return 0;
+}
 
 const CSV_ROWS_PER_CHUNK = 1000;
 
@@ -385,6 +432,9 @@ async function main() {
   window.bipedStarted = true;
   fixEmulatedPixelRatio(canvas);
   pool = new JobPool(handle);
+  recorder = new Recorder(canvas);
+  recorder.onfinish = (size, error) => call(undefined, (h) => h.record_report(false, 0, error, size));
+  followRecorder();
   watchReady();
 }
 

@@ -146,6 +146,12 @@ pub struct State {
     pub messages: Vec<MessageInfo>,
     /// A CSV export's progress, 0 … 1.
     pub exporting: Option<f64>,
+    /// A video recording is wanted (Record, `record(true)`).
+    pub video_recording: bool,
+    /// The page's recorder is recording: the video's bytes so far.
+    pub video_bytes: Option<f64>,
+    /// The size of the last video saved, bytes.
+    pub video_saved_bytes: Option<f64>,
     /// Mean time between frames, ms.
     pub frame_ms: f64,
     /// Mean time of the app's own work per frame, ms.
@@ -245,6 +251,9 @@ impl State {
                 })
                 .collect(),
             exporting: t.exporting(),
+            video_recording: t.video.wanted,
+            video_bytes: t.video.active.then_some(t.video.bytes),
+            video_saved_bytes: t.video.saved_bytes,
             frame_ms: t.stats.frame_ms,
             update_ms: t.stats.update_ms,
             update_ms_last: t.stats.update_ms_last,

@@ -42,6 +42,8 @@ pub enum Command {
     TogglePushTest,
     /// Open or close the auto-tune.
     ToggleTune,
+    /// Start or stop a video recording of the window (WebM, in the browser).
+    ToggleRecord,
 }
 
 /// A key that triggers a command.
@@ -91,6 +93,7 @@ impl Command {
         Command::ToggleMap,
         Command::TogglePushTest,
         Command::ToggleTune,
+        Command::ToggleRecord,
         Command::ToggleHelp,
         Command::ToggleShortcuts,
         Command::CloseOverlays,
@@ -116,6 +119,7 @@ impl Command {
             Command::ToggleMap => "toggle_map",
             Command::TogglePushTest => "toggle_push_test",
             Command::ToggleTune => "toggle_tune",
+            Command::ToggleRecord => "toggle_record",
         }
     }
 
@@ -145,6 +149,8 @@ impl Command {
             Command::ToggleMap => "Robustness map",
             Command::TogglePushTest => "Push test",
             Command::ToggleTune => "Auto-tune",
+            Command::ToggleRecord if t.video.wanted => "Stop rec.",
+            Command::ToggleRecord => "Record",
         }
     }
 
@@ -168,6 +174,7 @@ impl Command {
             Command::ToggleMap => "the outcome over a grid of two parameters around this preset, computed in the background (its own window)",
             Command::TogglePushTest => "the largest push at the torso survived at each phase of a step (biped push-recovery), computed in the background (its own window)",
             Command::ToggleTune => "search the gains for an objective with CMA-ES (biped tune), computed in the background; adopt the best as the run (its own window)",
+            Command::ToggleRecord => "record a WebM video of the window as drawn (the walker, its forces and the plots); stop to save the file",
         }
     }
 
@@ -194,7 +201,8 @@ impl Command {
             | Command::DownloadCsv
             | Command::ToggleMap
             | Command::TogglePushTest
-            | Command::ToggleTune => &[],
+            | Command::ToggleTune
+            | Command::ToggleRecord => &[],
         }
     }
 
@@ -256,6 +264,7 @@ impl Command {
             Command::ToggleMap => Some(t.map.open),
             Command::TogglePushTest => Some(t.push.open),
             Command::ToggleTune => Some(t.tune.open),
+            Command::ToggleRecord => Some(t.video.wanted),
             Command::ToggleHelp => Some(t.view.help),
             Command::ToggleShortcuts => Some(t.view.shortcuts),
             _ => None,
@@ -294,6 +303,7 @@ impl Command {
             Command::ToggleMap => t.map.open = !t.map.open,
             Command::TogglePushTest => t.push.open = !t.push.open,
             Command::ToggleTune => t.tune.open = !t.tune.open,
+            Command::ToggleRecord => t.video.toggle(&mut t.messages),
         }
     }
 }

@@ -15,6 +15,7 @@ use super::session::library::{Library, Store};
 use super::session::link_history::{self, UrlSync};
 use super::session::messages::Messages;
 use super::session::recording;
+use super::session::video::Video;
 use super::session::view::View;
 use biped_core::jobs::JobKind;
 use biped_core::preset::{
@@ -76,6 +77,8 @@ pub struct Tuner {
     pub library: Library,
     /// Text to put on the clipboard (the UI does, next frame).
     pub clipboard: Option<String>,
+    /// Record: the wish for a video of the window and the page recorder's report.
+    pub video: Video,
     started: Instant,
     url: UrlSync,
     force_entry: bool,
@@ -141,6 +144,7 @@ impl Tuner {
             tune: AutoTune::default(),
             library,
             clipboard: None,
+            video: Video::default(),
             started: Instant::now(),
             url,
             force_entry: false,

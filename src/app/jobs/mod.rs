@@ -220,32 +220,35 @@ impl<R: DeserializeOwned> Slot<R> {
     /// Once a frame: the desktop threads' rows and failures, taken as the page's would be.
     /// Returns what came of the current job (its owner decides whether it goes on after a
     /// failure).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn poll(&mut self, now: f64) -> Vec<Polled> {
         let mut out = Vec::new();
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let got: Vec<pool::Outcome> = match &self.pool {
-                Some(p) => p.outcomes(),
-                None => Vec::new(),
-            };
-            let g = self.generation;
-            for o in got {
-                match o {
-                    pool::Outcome::Row { index, text } => {
-                        if self.add_row(g, index, &text, now) {
-                            out.push(Polled::Row(index));
-                        }
+        let got: Vec<pool::Outcome> = match &self.pool {
+            Some(p) => p.outcomes(),
+            None => Vec::new(),
+        };
+        let g = self.generation;
+        for o in got {
+            match o {
+                pool::Outcome::Row { index, text } => {
+                    if self.add_row(g, index, &text, now) {
+                        out.push(Polled::Row(index));
                     }
-                    pool::Outcome::Failed { message, .. } => {
-                        if self.failed(g, &message) {
-                            out.push(Polled::Failed(message));
-                        }
+                }
+                pool::Outcome::Failed { message, .. } => {
+                    if self.failed(g, &message) {
+                        out.push(Polled::Failed(message));
                     }
                 }
             }
         }
-        let _ = now;
         out
+    }
+
+    /// In the browser the rows come from the page's workers (job_row), never from a poll.
+    #[cfg(target_arch = "wasm32")]
+    pub fn poll(&mut self, _now: f64) -> Vec<Polled> {
+        Vec::new()
     }
 
     /// The generation of the job being computed (0: none, or stopped before it finished).

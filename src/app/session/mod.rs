@@ -2,8 +2,8 @@
 //! ([`driver`], [`pinned`], [`pull`]), its plot buffers ([`plot_buffers`]), the recorded trace
 //! and its export ([`recording`], [`export`], [`download`]), the runs kept to compare with
 //! ([`library`]), the link in the address bar and
-//! undo over its entries ([`link_history`]), the status line's messages ([`messages`]) and what
-//! the window shows ([`view`]). Nothing here imports egui: the drawing is `ui`'s.
+//! undo over its entries ([`link_history`]), the status line's messages ([`messages`]), the
+//! wish for a video recording ([`video`]) and what the window shows ([`view`]). Nothing here imports egui: the drawing is `ui`'s.
 
 pub mod download;
 pub mod driver;
@@ -15,4 +15,5 @@ pub mod pinned;
 pub mod plot_buffers;
 pub mod pull;
 pub mod recording;
+pub mod video;
 pub mod view;

@@ -6,6 +6,7 @@
 
 use super::super::Screen;
 use crate::app::session::messages::Level;
+use crate::app::session::video::megabytes;
 use crate::app::tuner::Tuner;
 use crate::app::ui::theme;
 use eframe::egui::{self, Color32, RichText};
@@ -65,6 +66,10 @@ impl Screen {
             if let Some(at) = t.driver.forked_at() {
                 chip(ui, &format!("forked at {at:.3} s"), pal.weak_ink,
                     "An edit or a push at a past time: the run went on from there with it; the old future is run A when nothing else was pinned.");
+            }
+            if t.video.active {
+                chip(ui, &format!("REC {}", megabytes(t.video.bytes)), pal.warn,
+                    "Recording a WebM video of the window: Stop rec. (toolbar) saves the file.");
             }
             if let Some(p) = t.exporting() {
                 chip(ui, &format!("CSV {:3.0} %", 100.0 * p), pal.info,

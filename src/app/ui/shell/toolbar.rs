@@ -105,6 +105,7 @@ impl Screen {
             if full {
                 button_ui(ui, t, Command::CopyLink, None);
                 button_ui(ui, t, Command::DownloadCsv, None);
+                button_ui(ui, t, Command::ToggleRecord, Some(72.0));
             }
             button_ui(ui, t, Command::TogglePlots, None);
             button_ui(ui, t, Command::ToggleMap, None);
@@ -120,6 +121,7 @@ impl Screen {
                     &[
                         Command::CopyLink,
                         Command::DownloadCsv,
+                        Command::ToggleRecord,
                         Command::ToggleShortcuts,
                         Command::ToggleHelp,
                     ],
@@ -170,6 +172,7 @@ impl Screen {
                 &[
                     Command::CopyLink,
                     Command::DownloadCsv,
+                    Command::ToggleRecord,
                     Command::TogglePlots,
                     Command::ToggleMap,
                     Command::TogglePushTest,
