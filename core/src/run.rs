@@ -257,6 +257,43 @@ impl Run {
     }
 }
 
+/// Version of the summary's keys (`schema` in `biped run`'s JSON, in `summary.json` and in
+/// Python's `RunResult.summary`). Keys are only ever added: a renamed key stays under its old
+/// name too ([`LEGACY_KEYS`]).
+pub const SUMMARY_SCHEMA: u32 = 1;
+
+/// Keys of earlier releases, written beside the names that replaced them: (old, current).
+/// Each is the same number: the window of `torso_max_abs_recent_rad` is 5 s and the bound of
+/// `fy_over_bound_s` is 2000 N.
+pub const LEGACY_KEYS: &[(&str, &str)] = &[
+    ("torso_max_abs_last_5s_rad", "torso_max_abs_recent_rad"),
+    ("fy_over_2000_s", "fy_over_bound_s"),
+];
+
+/// The summary as every front end reports it (the CLI, Python): the core's summary, the keys
+/// of earlier releases beside their new names, the schema, the run's duration, preset and link
+/// (on `base_url`).
+pub fn summary_json(
+    summary: &Summary,
+    duration: f64,
+    preset: &Preset,
+    base_url: &str,
+) -> serde_json::Value {
+    let mut json = serde_json::to_value(summary).unwrap_or(serde_json::Value::Null);
+    if let Some(obj) = json.as_object_mut() {
+        for (old, new) in LEGACY_KEYS {
+            if let Some(v) = obj.get(*new).cloned() {
+                obj.insert((*old).into(), v);
+            }
+        }
+        obj.insert("schema".into(), SUMMARY_SCHEMA.into());
+        obj.insert("duration_s".into(), duration.into());
+        obj.insert("preset".into(), crate::preset::fragment(preset).into());
+        obj.insert("link".into(), crate::preset::link(base_url, preset).into());
+    }
+    json
+}
+
 /// [`resolve`], [`duration`] and [`walk`] in one: the summary of a link's run.
 pub fn summary(link: &str, explicit_duration: Option<f64>) -> Result<Summary, Error> {
     let p = resolve(link)?;

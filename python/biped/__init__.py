@@ -11,7 +11,8 @@ preset, duration and ``--set`` overrides.
     >>> r.to_pandas().plot(x="time_s", y="hip_vx")
 
 Bad input raises ``ValueError`` with the core's message (the one the CLI prints). The GIL is
-released while the core computes; ``sweep`` and ``push_recovery`` use every core.
+released while the core computes; ``sweep``, ``push_recovery``, ``tune`` and ``score`` use every
+core.
 """
 
 from __future__ import annotations
@@ -42,9 +43,11 @@ __all__ = [
     "presets",
     "push_recovery",
     "run",
+    "score",
     "stability",
     "sweep",
     "trace_columns",
+    "tune",
     "value",
 ]
 
@@ -188,6 +191,55 @@ def stability(
             spread_duration_s,
         )
     )
+
+
+def tune(
+    free: Union[str, Sequence[str]],
+    objective: str,
+    budget: int,
+    link_or_preset: str = "paper",
+    sets: Sets = None,
+    *,
+    seed: int = 0,
+    sigma: Optional[float] = None,
+    popsize: Optional[int] = None,
+    duration: Optional[float] = None,
+    jobs: Optional[int] = None,
+) -> Dict[str, Any]:
+    """Auto-tune (``biped tune``): CMA-ES over the ``free`` parameters (``"kv"`` or
+    ``"kv:0.3:2"`` or ``"kv:0.05:1.5:log"``, a list or one comma-separated string) for the
+    ``objective`` (``reach``, ``rough``, ``speed-range``, ``push``, ``efficiency`` or
+    ``map=<map text>``), ``budget`` evaluations, from ``link_or_preset`` with ``sets``.
+    Deterministic from ``seed``: the evaluations are the CLI's, bit for bit, for any ``jobs``.
+    Returns the command's JSON (``start_score``, ``best_score``, ``heldout_start_score``,
+    ``heldout_best_score``, ``evaluations``, ``best_link``, ``tune_link``, ``seconds`` …) with
+    ``rows``: every evaluation as ``evaluations.jsonl`` has it."""
+    keys = free if isinstance(free, str) else ",".join(free)
+    parts = [f"free={keys}", f"budget={int(budget)}", f"seed={int(seed)}"]
+    if sigma is not None:
+        parts.append(f"sigma={float(sigma)!r}")
+    if popsize is not None:
+        parts.append(f"popsize={int(popsize)}")
+    if duration is not None:
+        parts.append(f"duration={float(duration)!r}")
+    # The objective comes last: a map's text has ';' of its own.
+    parts.append(f"objective={objective}")
+    return json.loads(_biped.tune(";".join(parts), link_or_preset, _sets(sets), jobs))
+
+
+def score(
+    link_or_preset: str,
+    objective: str,
+    sets: Sets = None,
+    *,
+    duration: Optional[float] = None,
+    jobs: Optional[int] = None,
+) -> Dict[str, Any]:
+    """An auto-tune objective's score of one preset (``biped score``): ``score``,
+    ``heldout_score``, ``objective``, ``duration_s``, ``preset``, ``scenarios`` and
+    ``heldout_scenarios`` (each walk's grade). Scoring a tune's ``best_link`` gives its
+    ``best_score`` exactly."""
+    return json.loads(_biped.score(link_or_preset, objective, _sets(sets), duration, jobs))
 
 
 def params() -> List[Dict[str, Any]]:

@@ -5,11 +5,12 @@
 //!
 //! Results that mirror the CLI's JSON are returned as that JSON text (the Python layer reads it
 //! with `json.loads`), so the two cannot drift apart key by key. The GIL is released while the
-//! core computes; sweeps and push searches run on all cores with rayon.
+//! core computes; sweeps, push searches and tunes run on all cores with rayon.
 
 mod model;
 mod run;
 mod studies;
+mod tune;
 mod walk;
 
 use pyo3::exceptions::PyValueError;
@@ -37,6 +38,8 @@ fn _biped(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(studies::push_recovery, m)?)?;
     m.add_function(wrap_pyfunction!(studies::stability_report, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::score, m)?)?;
     m.add_function(wrap_pyfunction!(model::dynamics, m)?)?;
     m.add_function(wrap_pyfunction!(model::export_mjcf, m)?)?;
     m.add_class::<walk::Walk>()?;

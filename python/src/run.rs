@@ -2,7 +2,7 @@
 //! parameter registry and the built-in presets.
 
 use crate::{json_text, value_error};
-use biped_core::preset::{self, builtin, builtin_names, fragment, Kind, Preset, PARAMS};
+use biped_core::preset::{self, builtin, builtin_names, Kind, Preset, PARAMS};
 use biped_core::run;
 use biped_core::trace::{Value, COLUMNS};
 use pyo3::prelude::*;
@@ -125,12 +125,7 @@ fn walk(
         }
     })
     .map_err(value_error)?;
-    let mut json = serde_json::to_value(walker.summary()).map_err(value_error)?;
-    if let Some(o) = json.as_object_mut() {
-        o.insert("duration_s".into(), d.into());
-        o.insert("preset".into(), fragment(p).into());
-        o.insert("link".into(), preset::link(base_url, p).into());
-    }
+    let json = biped_core::run::summary_json(&walker.summary(), d, p, base_url);
     Ok((json_text(&json), columns))
 }
 

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use std::time::Instant;
 
 /// A rayon pool of `jobs` threads (default: every core).
-fn pool(jobs: Option<usize>) -> PyResult<rayon::ThreadPool> {
+pub(crate) fn pool(jobs: Option<usize>) -> PyResult<rayon::ThreadPool> {
     let jobs = match jobs {
         Some(0) => return Err(value_error("jobs = 0: give at least one thread")),
         Some(n) => n,
@@ -67,9 +67,15 @@ pub fn sweep(
         "jobs": threads,
         "fingerprint": sweep.fingerprint(),
         "definition": sweep.definition(),
-        "rows": rows,
+        "rows": rows.iter().map(row_line).collect::<PyResult<Vec<_>>>()?,
     });
     Ok(json_text(&json))
+}
+
+/// A row as its line of `results.jsonl` has it (with the checksum the CLI writes).
+fn row_line(r: &biped_core::sweep::RunRow) -> PyResult<serde_json::Value> {
+    let body = serde_json::to_string(r).map_err(value_error)?;
+    serde_json::from_str(&biped_core::sweep::with_checksum(&body)).map_err(value_error)
 }
 
 /// Push recovery (`biped push-recovery`): `options` is `PushOptions` as JSON (`phases`,

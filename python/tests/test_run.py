@@ -2,6 +2,7 @@
 numpy columns equal to trace.csv, errors as ValueError with the core's message."""
 
 import csv
+import json
 import threading
 
 import numpy as np
@@ -127,6 +128,31 @@ def test_stability_and_push_recovery_mirror_the_cli(cli):
         biped.push_recovery("flat", phases=0)
     with pytest.raises(ValueError, match="unknown field"):
         biped.push_recovery("flat", nonsense=1)
+
+
+def test_tune_and_score_mirror_the_cli(cli, tmp_path):
+    spec = "free=kv:0.3:2;duration=2;budget=4;popsize=2;seed=3;objective=map=vdes=0.5,0.9"
+    want, _, _ = cli.run("tune", "--preset", "paper", "--spec", spec, "--out", str(tmp_path), "--jobs", "2")
+    got = biped.tune(
+        "kv:0.3:2", "map=vdes=0.5,0.9", 4, "paper", seed=3, popsize=2, duration=2, jobs=1
+    )
+    with open(tmp_path / "evaluations.jsonl") as f:
+        rows = [json.loads(line) for line in f]
+    assert got["rows"] == rows, "the evaluations, value for value, for another number of threads"
+    for k in ("start_score", "best_score", "heldout_start_score", "heldout_best_score",
+              "evaluations", "best_link", "tune_link"):
+        assert got[k] == want[k], k
+    s = biped.score(got["best_link"], "map=vdes=0.5,0.9", duration=2)
+    assert s["score"] == got["best_score"], "scoring the best link gives the best score exactly"
+    want_s, _, _ = cli.run("score", "--preset", got["best_link"], "--objective", "map=vdes=0.5,0.9", "--duration", "2")
+    want_s.pop("seconds"), s.pop("seconds")
+    assert s == want_s
+    with pytest.raises(ValueError, match="nokey"):
+        biped.tune("nokey", "rough", 4)
+    with pytest.raises(ValueError, match="budget"):
+        biped.tune("kv", "rough", 0)
+    with pytest.raises(ValueError, match="objective"):
+        biped.score("paper", "nosuchobjective")
 
 
 def test_the_gil_is_released_during_a_run():

@@ -8,7 +8,7 @@ use super::{preset_arg, CliError};
 use crate::figures::{self, FigureInput, Format, Overlay};
 use crate::video::Recorder;
 use biped_core::compare::compare;
-use biped_core::preset::{comparison_fragment, fragment, link, Preset};
+use biped_core::preset::{comparison_fragment, Preset};
 use biped_core::run;
 use biped_core::sample::Sample;
 use biped_core::trace::{csv_header, csv_row};
@@ -57,17 +57,7 @@ pub struct RunArgs {
     fps: u32,
 }
 
-/// Version of the summary's keys (`schema` in the JSON). Keys are only ever added: a renamed
-/// key stays under its old name too ([`LEGACY_KEYS`]).
-pub const SUMMARY_SCHEMA: u32 = 1;
-
-/// Keys of earlier releases, written beside the names that replaced them: (old, current).
-/// Each is the same number: the window of `torso_max_abs_recent_rad` is 5 s and the bound of
-/// `fy_over_bound_s` is 2000 N (tests/outputs.rs checks both).
-pub const LEGACY_KEYS: &[(&str, &str)] = &[
-    ("torso_max_abs_last_5s_rad", "torso_max_abs_recent_rad"),
-    ("fy_over_2000_s", "fy_over_bound_s"),
-];
+use biped_core::run::SUMMARY_SCHEMA;
 
 /// Every name `--out` holds (either kind of run), for [`Staged::begin`].
 fn out_names() -> Vec<&'static str> {
@@ -247,18 +237,7 @@ fn summary_json(
     preset: &Preset,
     base_url: &str,
 ) -> Result<serde_json::Value, CliError> {
-    let mut json = serde_json::to_value(walker.summary())?;
-    if let Some(obj) = json.as_object_mut() {
-        for (old, new) in LEGACY_KEYS {
-            if let Some(v) = obj.get(*new).cloned() {
-                obj.insert((*old).into(), v);
-            }
-        }
-        obj.insert("schema".into(), SUMMARY_SCHEMA.into());
-        obj.insert("duration_s".into(), duration.into());
-        obj.insert("preset".into(), fragment(preset).into());
-        obj.insert("link".into(), link(base_url, preset).into());
-    }
+    let json = biped_core::run::summary_json(&walker.summary(), duration, preset, base_url);
     Ok(json)
 }
 

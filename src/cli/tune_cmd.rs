@@ -15,11 +15,12 @@
 
 use super::CliError;
 use crate::figures::{register_font, FONT};
+use biped_core::jobs::{tune_evaluations, tune_tasks};
 use biped_core::preset::{map_part, tune_part};
 use biped_core::sweep::SweepDef;
 use biped_core::tune::{
-    combine, evaluate, evaluate_scenario, Candidate, CandidateKind, Evaluation, FreeDef,
-    GenerationStat, Problem, ScenarioResult, Search, Spec, Split, TuneResult, MAP_PREFIX,
+    evaluate, evaluate_scenario, Candidate, CandidateKind, Evaluation, FreeDef, GenerationStat,
+    Problem, ScenarioResult, Search, Spec, Split, TuneResult, MAP_PREFIX,
 };
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -220,33 +221,21 @@ fn new_search(spec: &Spec) -> Result<Search, CliError> {
     Search::new(spec).map_err(|e| CliError::input("", e))
 }
 
-/// Evaluates a batch of candidates on the pool: every scenario of every candidate is one task,
-/// so a lone candidate (the start, the final check) uses every thread too. The result is in
-/// index order whatever ran where.
+/// Evaluates a batch of candidates on the pool: every scenario of every candidate is one task
+/// (the core's [`tune_tasks`], as the page's workers get them), so a lone candidate (the start,
+/// the final check) uses every thread too. The result is in index order whatever ran where.
 fn evaluate_batch(
     pool: &rayon::ThreadPool,
     problem: &Problem,
     cs: &[Candidate],
     progress: Option<&indicatif::ProgressBar>,
 ) -> Vec<Evaluation> {
-    let mut tasks: Vec<(usize, Split, usize)> = Vec::new();
-    for (k, c) in cs.iter().enumerate() {
-        let splits: &[Split] = if c.heldout {
-            &[Split::Train, Split::Heldout]
-        } else {
-            &[Split::Train]
-        };
-        for &s in splits {
-            for i in 0..problem.objective.cases(s).len() {
-                tasks.push((k, s, i));
-            }
-        }
-    }
+    let tasks = tune_tasks(problem, cs);
     let results: Vec<ScenarioResult> = pool.install(|| {
         tasks
             .par_iter()
-            .map(|&(k, s, i)| {
-                let r = evaluate_scenario(problem, &cs[k], s, i);
+            .map(|t| {
+                let r = evaluate_scenario(problem, &cs[t.candidate], t.split, t.scenario);
                 if let Some(pb) = progress {
                     pb.inc(1);
                 }
@@ -254,19 +243,7 @@ fn evaluate_batch(
             })
             .collect()
     });
-    // Tasks are grouped by candidate, training split first.
-    let mut trains: Vec<Vec<ScenarioResult>> = vec![Vec::new(); cs.len()];
-    let mut helds: Vec<Vec<ScenarioResult>> = vec![Vec::new(); cs.len()];
-    for (&(k, s, _), r) in tasks.iter().zip(results) {
-        match s {
-            Split::Train => trains[k].push(r),
-            Split::Heldout => helds[k].push(r),
-        }
-    }
-    cs.iter()
-        .zip(trains.into_iter().zip(helds))
-        .map(|(c, (train, held))| combine(problem, c, train, c.heldout.then_some(held)))
-        .collect()
+    tune_evaluations(problem, cs, &results)
 }
 
 /// The whole search in this process.

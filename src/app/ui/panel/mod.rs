@@ -280,83 +280,22 @@ fn row_ui(
                     ui.add_sized([RESET_W, 18.0], egui::Button::new("↺"))
                 })
                 .inner
-                .on_hover_text(format!("Back to this preset's default: {}", p.format(marks.default)));
+                .on_hover_text(format!(
+                    "Back to this preset's default: {}",
+                    p.format(marks.default)
+                ));
             if reset.clicked() {
                 v = marks.default;
             }
-            match p.kind {
-                Kind::Choice(names) => {
-                    let mut idx = v as usize;
-                    ui.allocate_ui_with_layout(
-                        egui::vec2(VALUE_W + UNIT_W, 18.0),
-                        egui::Layout::left_to_right(egui::Align::Center),
-                        |ui| {
-                            egui::ComboBox::from_id_salt(p.key)
-                                .width(VALUE_W + UNIT_W - 24.0)
-                                .selected_text(*names.get(idx).unwrap_or(&"?"))
-                                .show_ui(ui, |ui| {
-                                    for (i, n) in names.iter().enumerate() {
-                                        ui.selectable_value(&mut idx, i, *n);
-                                    }
-                                })
-                                .response
-                                .on_hover_text(&tip);
-                        },
-                    );
-                    v = idx as f64;
-                }
-                Kind::Bool => {
-                    let mut b = v != 0.0;
-                    ui.allocate_ui_with_layout(
-                        egui::vec2(VALUE_W + UNIT_W, 18.0),
-                        egui::Layout::left_to_right(egui::Align::Center),
-                        |ui| {
-                            ui.checkbox(&mut b, "").on_hover_text(&tip);
-                        },
-                    );
-                    v = if b { 1.0 } else { 0.0 };
-                }
-                Kind::Int | Kind::Real => {
-                    ui.add_sized(
-                        [UNIT_W, 18.0],
-                        egui::Label::new(RichText::new(p.unit).small().weak()).truncate(),
-                    );
-                    let mut x = v;
-                    let span = (p.max - p.min).abs().max(1e-12);
-                    let speed = if p.kind == Kind::Int {
-                        1.0
-                    } else {
-                        (x.abs() * 0.002).max(span * 1e-5)
-                    };
-                    let unit = p.unit;
-                    let r = ui
-                        .add_sized(
-                            [VALUE_W, 18.0],
-                            egui::DragValue::new(&mut x)
-                                .speed(speed)
-                                .update_while_editing(false)
-                                .custom_formatter(|v, _| show_value(v))
-                                .custom_parser(move |s| parse_typed(s, unit)),
-                        )
-                        .on_hover_text(format!("{tip}\n\nType a value (Enter applies, Esc cancels) or drag the number for fine steps."));
-                    if x.to_bits() != v.to_bits() {
-                        if r.dragged() {
-                            v = p.nearest(x).unwrap_or(v);
-                        } else {
-                            typed = Some(x);
-                        }
-                    }
-                    rects = Some((egui::Rect::NOTHING, r.rect));
-                    if r.dragged() {
-                        ch.dragging = true;
-                    }
-                }
-            }
+            let (field, t) = value_ui(ui, p, &mut v, &tip, ch);
+            typed = t;
+            rects = field.map(|r| (egui::Rect::NOTHING, r));
             ui.allocate_ui_with_layout(
                 egui::vec2(ui.available_width(), 18.0),
                 egui::Layout::left_to_right(egui::Align::Center),
                 |ui| {
-                    ui.add(egui::Label::new(p.label).truncate()).on_hover_text(&tip);
+                    ui.add(egui::Label::new(p.label).truncate())
+                        .on_hover_text(&tip);
                 },
             );
         },
@@ -389,6 +328,89 @@ fn row_ui(
         }
     }
     rects
+}
+
+/// The value's editor, by the parameter's kind: a choice's menu, a flag's box, a number's field
+/// with its unit (dragged: the nearest valid value; typed: returned, to be clamped with a
+/// message). Returns the number field's rectangle and a typed value.
+fn value_ui(
+    ui: &mut egui::Ui,
+    p: &Param,
+    v: &mut f64,
+    tip: &str,
+    ch: &mut Changes,
+) -> (Option<egui::Rect>, Option<f64>) {
+    let mut field = None;
+    let mut typed = None;
+    match p.kind {
+        Kind::Choice(names) => {
+            let mut idx = *v as usize;
+            ui.allocate_ui_with_layout(
+                egui::vec2(VALUE_W + UNIT_W, 18.0),
+                egui::Layout::left_to_right(egui::Align::Center),
+                |ui| {
+                    egui::ComboBox::from_id_salt(p.key)
+                        .width(VALUE_W + UNIT_W - 24.0)
+                        .selected_text(*names.get(idx).unwrap_or(&"?"))
+                        .show_ui(ui, |ui| {
+                            for (i, n) in names.iter().enumerate() {
+                                ui.selectable_value(&mut idx, i, *n);
+                            }
+                        })
+                        .response
+                        .on_hover_text(tip);
+                },
+            );
+            *v = idx as f64;
+        }
+        Kind::Bool => {
+            let mut b = *v != 0.0;
+            ui.allocate_ui_with_layout(
+                egui::vec2(VALUE_W + UNIT_W, 18.0),
+                egui::Layout::left_to_right(egui::Align::Center),
+                |ui| {
+                    ui.checkbox(&mut b, "").on_hover_text(tip);
+                },
+            );
+            *v = if b { 1.0 } else { 0.0 };
+        }
+        Kind::Int | Kind::Real => {
+            ui.add_sized(
+                [UNIT_W, 18.0],
+                egui::Label::new(RichText::new(p.unit).small().weak()).truncate(),
+            );
+            let mut x = *v;
+            let span = (p.max - p.min).abs().max(1e-12);
+            let speed = if p.kind == Kind::Int {
+                1.0
+            } else {
+                (x.abs() * 0.002).max(span * 1e-5)
+            };
+            let unit = p.unit;
+            let r = ui
+                .add_sized(
+                    [VALUE_W, 18.0],
+                    egui::DragValue::new(&mut x)
+                        .speed(speed)
+                        .update_while_editing(false)
+                        .custom_formatter(|v, _| show_value(v))
+                        .custom_parser(move |s| parse_typed(s, unit)),
+                )
+                .on_hover_text(format!("{tip}\n\nType a value (Enter applies, Esc cancels) or drag the number for fine steps."));
+            if x.to_bits() != v.to_bits() {
+                if r.dragged() {
+                    *v = p.nearest(x).unwrap_or(*v);
+                } else {
+                    typed = Some(x);
+                }
+            }
+            field = Some(r.rect);
+            if r.dragged() {
+                ch.dragging = true;
+            }
+        }
+    }
+    (field, typed)
 }
 
 #[cfg(test)]

@@ -5,9 +5,11 @@
 
 use crate::app::jobs::map::{range, Robustness, DEFAULT_DURATION_S, DEFAULT_N};
 use crate::app::tuner::Tuner;
-use crate::app::ui::theme;
+use crate::app::ui::theme::{self, Palette};
 use biped_core::preset::{param, Preset, PARAMS};
-use biped_core::sweep::{ramp, CellStats, SeedsDef, Sweep, FALL_KINDS, METRICS};
+use biped_core::sweep::{
+    boundary_edges, inside_boundary, ramp, CellStats, Metric, SeedsDef, Sweep, FALL_KINDS, METRICS,
+};
 use eframe::egui::{self, Color32, RichText};
 
 /// The map's window over the scene (when open): settings, progress, the heatmap. Returns where
@@ -225,27 +227,67 @@ fn status_ui(ui: &mut egui::Ui, m: &mut Robustness) -> bool {
     download
 }
 
+/// Where the heatmap's cells are on screen: the grid's rectangle and one cell's size.
+#[derive(Clone, Copy)]
+struct Grid {
+    rect: egui::Rect,
+    nx: usize,
+    ny: usize,
+}
+
+impl Grid {
+    fn cell_w(&self) -> f32 {
+        self.rect.width() / self.nx as f32
+    }
+
+    fn cell_h(&self) -> f32 {
+        self.rect.height() / self.ny as f32
+    }
+
+    /// Cell `(i, k)`: `i` across, `k` up.
+    fn cell(&self, i: usize, k: usize) -> egui::Rect {
+        egui::Rect::from_min_size(
+            self.corner(i, k + 1),
+            egui::vec2(self.cell_w(), self.cell_h()),
+        )
+    }
+
+    /// Grid corner `(i, k)` (the lower left of cell `(i, k)`).
+    fn corner(&self, i: usize, k: usize) -> egui::Pos2 {
+        egui::pos2(
+            self.rect.min.x + i as f32 * self.cell_w(),
+            self.rect.max.y - k as f32 * self.cell_h(),
+        )
+    }
+
+    /// The cell under `p`, if any.
+    fn at(&self, p: egui::Pos2) -> Option<(usize, usize)> {
+        self.rect.contains(p).then(|| {
+            let i = (((p.x - self.rect.min.x) / self.cell_w()) as usize).min(self.nx - 1);
+            let k = (((self.rect.max.y - p.y) / self.cell_h()) as usize).min(self.ny - 1);
+            (i, k)
+        })
+    }
+}
+
 /// The heatmap: cells coloured by the metric, the success boundary, axes, legend, hover and
 /// click.
 fn heatmap_ui(ui: &mut egui::Ui, m: &mut Robustness, current: &Preset) {
-    let mut m_marker = None;
     let pal = theme::of(ui.ctx());
-    let slice = m.slice;
     let metric = m.metric;
-    let mut out_slice = slice;
-    let mut out_click = None;
     let Some(j) = m.job() else {
         m.drawn = None;
         return;
     };
     let s = &j.sweep;
     let axes = s.axes();
+    let mut slice = m.slice;
     if axes.len() == 3 {
         let n3 = axes[2].values.len();
         let mut k = slice.min(n3 - 1);
         let label = format!("{} = {}", axes[2].param.key, axes[2].label(k));
         ui.add(egui::Slider::new(&mut k, 0..=n3 - 1).text(label));
-        out_slice = k;
+        slice = k;
     }
     let (nx, ny) = (
         axes[0].values.len(),
@@ -259,42 +301,26 @@ fn heatmap_ui(ui: &mut egui::Ui, m: &mut Robustness, current: &Preset) {
         egui::Sense::click(),
     );
     let full = resp.rect;
-    let grid = egui::Rect::from_min_max(
-        full.min + egui::vec2(52.0, 4.0),
-        full.max - egui::vec2(44.0, 30.0),
-    );
-    let out_drawn = Some((
-        [grid.min.x, grid.min.y, grid.width(), grid.height()],
+    let grid = Grid {
+        rect: egui::Rect::from_min_max(
+            full.min + egui::vec2(52.0, 4.0),
+            full.max - egui::vec2(44.0, 30.0),
+        ),
         nx,
         ny,
-    ));
+    };
     let cell_of = |i: usize, k: usize| {
         let mut idx = vec![i];
         if axes.len() > 1 {
             idx.push(k);
         }
         if axes.len() > 2 {
-            idx.push(out_slice);
+            idx.push(slice);
         }
         s.cell_at(&idx)
     };
-    let w = grid.width() / nx as f32;
-    let h = grid.height() / ny as f32;
-    let rect_of = |i: usize, k: usize| {
-        egui::Rect::from_min_size(
-            egui::pos2(grid.min.x + i as f32 * w, grid.max.y - (k + 1) as f32 * h),
-            egui::vec2(w, h),
-        )
-    };
-    let inside = |i: usize, k: usize| {
-        j.cells
-            .stats(cell_of(i, k))
-            .and_then(|st| st.success_rate)
-            .is_some_and(|r| r >= 0.5)
-    };
     for i in 0..nx {
         for k in 0..ny {
-            let r = rect_of(i, k);
             let colour = match j.cells.stats(cell_of(i, k)) {
                 Some(st) => match metric.value(st) {
                     Some(v) => {
@@ -305,36 +331,62 @@ fn heatmap_ui(ui: &mut egui::Ui, m: &mut Robustness, current: &Preset) {
                 },
                 None => pal.pending,
             };
-            painter.rect_filled(r.shrink(0.5), 0.0, colour);
+            painter.rect_filled(grid.cell(i, k).shrink(0.5), 0.0, colour);
         }
     }
+    // The success boundary: the core's, as the PNG map draws it.
     let edge = egui::Stroke::new(2.5, pal.boundary);
-    for i in 0..nx {
-        for k in 0..ny {
-            if !inside(i, k) {
-                continue;
-            }
-            let r = rect_of(i, k);
-            if i + 1 == nx || !inside(i + 1, k) {
-                painter.line_segment([r.right_top(), r.right_bottom()], edge);
-            }
-            if i == 0 || !inside(i - 1, k) {
-                painter.line_segment([r.left_top(), r.left_bottom()], edge);
-            }
-            if k + 1 == ny || !inside(i, k + 1) {
-                painter.line_segment([r.left_top(), r.right_top()], edge);
-            }
-            if k == 0 || !inside(i, k - 1) {
-                painter.line_segment([r.left_bottom(), r.right_bottom()], edge);
-            }
+    let inside =
+        |i, k| inside_boundary(j.cells.stats(cell_of(i, k)).and_then(|st| st.success_rate));
+    for e in boundary_edges(nx, ny, inside) {
+        let [a, b] = e.corners();
+        painter.line_segment([grid.corner(a.0, a.1), grid.corner(b.0, b.1)], edge);
+    }
+    axes_labels(&painter, &grid, full, axes, &pal);
+    let marker = operating_point(&painter, &grid, axes, current, &pal);
+    legend(&painter, &grid, lo, hi, metric, &pal);
+    ui.label(
+        RichText::new(format!(
+            "{} · thick line: success rate ≥ 0.5 · grey: no value · ⊕ this run · click a cell to open its run",
+            metric.label
+        ))
+        .small(),
+    );
+    let hovered = resp
+        .hover_pos()
+        .and_then(|p| grid.at(p))
+        .map(|(i, k)| cell_of(i, k));
+    let mut click = None;
+    if let Some(c) = hovered {
+        let text = cell_text(s, c, j.cells.stats(c), &j.cells);
+        resp.clone().on_hover_text_at_pointer(text);
+        if resp.clicked() {
+            click = Some(c);
         }
     }
+    let r = grid.rect;
+    m.slice = slice;
+    m.drawn = Some(([r.min.x, r.min.y, r.width(), r.height()], nx, ny));
+    m.marker = marker;
+    if click.is_some() {
+        m.open_request = click;
+    }
+}
+
+/// The axes' tick labels (at most eight per axis) and titles with their symbols and units.
+fn axes_labels(
+    painter: &egui::Painter,
+    grid: &Grid,
+    full: egui::Rect,
+    axes: &[biped_core::sweep::Axis],
+    pal: &Palette,
+) {
     let font = egui::FontId::proportional(11.0);
     let grey = pal.label;
-    let step_x = nx.div_ceil(8).max(1);
-    for i in (0..nx).step_by(step_x) {
+    let step_x = grid.nx.div_ceil(8).max(1);
+    for i in (0..grid.nx).step_by(step_x) {
         painter.text(
-            rect_of(i, 0).center_bottom() + egui::vec2(0.0, 2.0),
+            grid.cell(i, 0).center_bottom() + egui::vec2(0.0, 2.0),
             egui::Align2::CENTER_TOP,
             short_label(&axes[0].label(i)),
             font.clone(),
@@ -342,17 +394,17 @@ fn heatmap_ui(ui: &mut egui::Ui, m: &mut Robustness, current: &Preset) {
         );
     }
     painter.text(
-        grid.center_bottom() + egui::vec2(0.0, 15.0),
+        grid.rect.center_bottom() + egui::vec2(0.0, 15.0),
         egui::Align2::CENTER_TOP,
         axis_title(axes[0].param),
         font.clone(),
         grey,
     );
     if let Some(a) = axes.get(1) {
-        let step_y = ny.div_ceil(8).max(1);
-        for k in (0..ny).step_by(step_y) {
+        let step_y = grid.ny.div_ceil(8).max(1);
+        for k in (0..grid.ny).step_by(step_y) {
             painter.text(
-                rect_of(0, k).left_center() - egui::vec2(3.0, 0.0),
+                grid.cell(0, k).left_center() - egui::vec2(3.0, 0.0),
                 egui::Align2::RIGHT_CENTER,
                 short_label(&a.label(k)),
                 font.clone(),
@@ -360,35 +412,46 @@ fn heatmap_ui(ui: &mut egui::Ui, m: &mut Robustness, current: &Preset) {
             );
         }
         painter.text(
-            full.left_top() + egui::vec2(0.0, 0.0),
+            full.left_top(),
             egui::Align2::LEFT_TOP,
             axis_title(a.param),
-            font.clone(),
+            font,
             grey,
         );
     }
-    // The preset being tuned, where it sits on the map.
+}
+
+/// The preset being tuned, where it sits on the map (⊕); its position on screen, if it is on
+/// the map.
+fn operating_point(
+    painter: &egui::Painter,
+    grid: &Grid,
+    axes: &[biped_core::sweep::Axis],
+    current: &Preset,
+    pal: &Palette,
+) -> Option<[f32; 2]> {
     let at = |a: &biped_core::sweep::Axis| grid_position(&a.values, a.param.get(current));
-    let px = at(&axes[0]);
-    let py = axes.get(1).map_or(Some(0.5), at);
-    if let (Some(px), Some(py)) = (px, py) {
-        let p = egui::pos2(grid.min.x + px * w, grid.max.y - py * h);
-        painter.circle_stroke(p, 7.0, egui::Stroke::new(2.5, pal.window));
-        painter.circle_stroke(p, 7.0, egui::Stroke::new(1.5, pal.boundary));
-        painter.line_segment(
-            [p - egui::vec2(4.0, 0.0), p + egui::vec2(4.0, 0.0)],
-            egui::Stroke::new(1.5, pal.boundary),
-        );
-        painter.line_segment(
-            [p - egui::vec2(0.0, 4.0), p + egui::vec2(0.0, 4.0)],
-            egui::Stroke::new(1.5, pal.boundary),
-        );
-        m_marker = Some([p.x, p.y]);
-    }
-    // Legend: the ramp from the range's low to its high end.
+    let px = at(&axes[0])?;
+    let py = axes.get(1).map_or(Some(0.5), at)?;
+    let p = egui::pos2(
+        grid.rect.min.x + px * grid.cell_w(),
+        grid.rect.max.y - py * grid.cell_h(),
+    );
+    painter.circle_stroke(p, 7.0, egui::Stroke::new(2.5, pal.window));
+    painter.circle_stroke(p, 7.0, egui::Stroke::new(1.5, pal.boundary));
+    let cross = egui::Stroke::new(1.5, pal.boundary);
+    painter.line_segment([p - egui::vec2(4.0, 0.0), p + egui::vec2(4.0, 0.0)], cross);
+    painter.line_segment([p - egui::vec2(0.0, 4.0), p + egui::vec2(0.0, 4.0)], cross);
+    Some([p.x, p.y])
+}
+
+/// The legend: the ramp from the range's low to its high end, beside the grid.
+fn legend(painter: &egui::Painter, grid: &Grid, lo: f64, hi: f64, metric: &Metric, pal: &Palette) {
+    let font = egui::FontId::proportional(11.0);
+    let g = grid.rect;
     let bar = egui::Rect::from_min_max(
-        egui::pos2(grid.max.x + 10.0, grid.min.y),
-        egui::pos2(grid.max.x + 22.0, grid.max.y),
+        egui::pos2(g.max.x + 10.0, g.min.y),
+        egui::pos2(g.max.x + 22.0, g.max.y),
     );
     let steps = 24;
     for t in 0..steps {
@@ -409,42 +472,15 @@ fn heatmap_ui(ui: &mut egui::Ui, m: &mut Robustness, current: &Preset) {
         egui::Align2::LEFT_TOP,
         short_label(&format!("{hi}")),
         font.clone(),
-        grey,
+        pal.label,
     );
     painter.text(
         bar.right_bottom() + egui::vec2(2.0, 0.0),
         egui::Align2::LEFT_BOTTOM,
         short_label(&format!("{lo}")),
-        font.clone(),
-        grey,
+        font,
+        pal.label,
     );
-    ui.label(
-        RichText::new(format!(
-            "{} · thick line: success rate ≥ 0.5 · grey: no value · ⊕ this run · click a cell to open its run",
-            metric.label
-        ))
-        .small(),
-    );
-    let hovered = resp.hover_pos().and_then(|p| {
-        grid.contains(p).then(|| {
-            let i = (((p.x - grid.min.x) / w) as usize).min(nx - 1);
-            let k = (((grid.max.y - p.y) / h) as usize).min(ny - 1);
-            cell_of(i, k)
-        })
-    });
-    if let Some(c) = hovered {
-        let text = cell_text(s, c, j.cells.stats(c), &j.cells);
-        resp.clone().on_hover_text_at_pointer(text);
-        if resp.clicked() {
-            out_click = Some(c);
-        }
-    }
-    m.slice = out_slice;
-    m.drawn = out_drawn;
-    m.marker = m_marker;
-    if out_click.is_some() {
-        m.open_request = out_click;
-    }
 }
 
 /// The spread of a cell's runs (its seeds): the range of distance, time walked and the MSM
