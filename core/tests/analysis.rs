@@ -1,6 +1,7 @@
 //! The step-to-step analysis on the walker itself: a walker set on the section from a walk's
 //! own crossing takes that walk's next step (the controller's step memory is set consistently),
-//! and the Jacobian of the map predicts two steps of it.
+//! and the Jacobian of the map predicts two steps of it; push recovery's answers replay as the
+//! links it reports.
 
 use biped_core::analysis::maps;
 use biped_core::analysis::section::{crossings, Section, DIM, SCALES};
@@ -105,4 +106,98 @@ fn the_analysis_says_when_the_controller_remembers_more_than_the_section() {
     assert!(quick.fixed_point.is_none());
     assert!(quick.note.unwrap().contains("integral speed law's sum"));
     assert!(!memory(&analyse(&builtin("flat").unwrap(), &opts).unwrap()));
+}
+
+/// Push recovery's answer replays: the largest push survived is a link whose walk carries that
+/// push, does not fall and keeps every MSM speed of its last window inside the band around the
+/// reference (the walk without the push, measured here again), taking the reported number of
+/// steps to get back into it; the smallest failing push is a link whose walk falls or leaves the
+/// band, as its reason says.
+#[test]
+fn push_recovery_links_replay_to_their_verdicts() {
+    use biped_core::analysis::push::{prepare, search, Direction, PushOptions};
+    use biped_core::events::Action;
+    use biped_core::run;
+    let opts = PushOptions {
+        phases: 2,
+        settle_steps: 4,
+        walk_after_s: 4.0,
+        settled_window_s: 2.0,
+        resolution_ns: 2.0,
+        ..PushOptions::default()
+    };
+    let tol = opts.tolerance_mps;
+    let p = builtin("flat").unwrap();
+    let prep = prepare(&p, &opts).unwrap();
+    let msms_after = |w: &Walker, t: f64| -> Vec<(f64, f64)> {
+        w.metrics
+            .steps
+            .iter()
+            .filter(|r| r.msm_time > t)
+            .map(|r| (r.msm_time, r.msm_speed))
+            .collect()
+    };
+    for dir in [Direction::Forward, Direction::Backward] {
+        let s = search(&prep, 1, dir).unwrap();
+        let sign = if dir == Direction::Forward { 1.0 } else { -1.0 };
+        let replay = |link: &str| {
+            let q = run::resolve(link).unwrap();
+            let w = run::walk(&q, q.until.unwrap(), |_| {}).unwrap();
+            (q, w)
+        };
+        let pushes = |q: &biped_core::preset::Preset| -> Vec<(f64, f64)> {
+            q.events
+                .iter()
+                .filter_map(|e| match &e.action {
+                    Action::Push(push) => Some((e.time, push.impulse[0])),
+                    _ => None,
+                })
+                .collect()
+        };
+        // The reference, again: the walk without the push, from the push's start to the end.
+        let (q, w) = replay(&s.link_survived);
+        assert_eq!(pushes(&q), vec![(s.time_s, sign * s.max_ns)], "{dir:?}");
+        let t_end = q.until.unwrap();
+        let mut plain = p.clone();
+        plain.until = Some(t_end);
+        let base = run::walk(&plain, t_end, |_| {}).unwrap();
+        let m = msms_after(&base, s.time_s);
+        let v_ref = m.iter().map(|x| x.1).sum::<f64>() / m.len() as f64;
+        assert!((v_ref - s.reference_msm_mps).abs() < 1e-12, "{dir:?}");
+        // The survived push: no fall, the last window in the band, the steps to recover.
+        assert!(!w.fallen(), "{dir:?}: {}", s.link_survived);
+        let out = |v: f64| (v - v_ref).abs().is_nan() || (v - v_ref).abs() > tol;
+        let m = msms_after(&w, s.time_s);
+        let window: Vec<_> = m
+            .iter()
+            .filter(|x| x.0 >= t_end - opts.settled_window_s)
+            .collect();
+        assert!(
+            !window.is_empty() && window.iter().all(|x| !out(x.1)),
+            "{dir:?}: {window:?}"
+        );
+        let recover = m.iter().rposition(|x| out(x.1)).map_or(0, |k| k + 1);
+        assert_eq!(recover, s.steps_to_recover, "{dir:?}: {m:?}");
+        // A push this large does knock the walker out of the band for a while.
+        assert!(s.max_ns >= 8.0 && recover >= 1, "{dir:?}: {s:?}");
+        // The failing push: within the resolution above, and its walk fails as its reason says.
+        let failed = s.failed_ns.unwrap();
+        assert!(failed > s.max_ns && failed - s.max_ns <= opts.resolution_ns);
+        let (q, w) = replay(s.link_failed.as_deref().unwrap());
+        assert_eq!(pushes(&q), vec![(s.time_s, sign * failed)], "{dir:?}");
+        let why = s.failed_why.as_deref().unwrap();
+        if w.fallen() {
+            assert!(why.starts_with("fell at"), "{dir:?}: {why}");
+        } else {
+            let window: Vec<_> = msms_after(&w, s.time_s)
+                .into_iter()
+                .filter(|x| x.0 >= t_end - opts.settled_window_s)
+                .collect();
+            assert!(
+                window.iter().any(|x| out(x.1)),
+                "{dir:?}: {why}: {window:?}"
+            );
+            assert!(why.contains("outside"), "{why}");
+        }
+    }
 }

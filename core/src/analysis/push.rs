@@ -141,17 +141,6 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// The phases' nominal fractions of the step (0 = touchdown).
-    pub fn phase_fractions(&self) -> Vec<f64> {
-        self.phases.iter().map(|p| p.0).collect()
-    }
-
-    /// The time each phase's push starts, s.
-    pub fn phase_times(&self) -> Vec<f64> {
-        let cdt = self.preset.control.control_dt;
-        self.phases.iter().map(|p| sample_time(p.1, cdt)).collect()
-    }
-
     /// The options.
     pub fn options(&self) -> &PushOptions {
         &self.opts
@@ -291,46 +280,107 @@ impl Prepared {
     }
 
     fn judge(&self, p: &Preset, r: &Run, t_push: f64, v_ref: f64, impulse: f64) -> Trial {
-        let link = fragment(p);
         let w = r.walker();
-        let fail = |why: String| Trial {
-            impulse_ns: impulse,
-            survived: false,
-            why: Some(why),
-            steps_to_recover: None,
-            link: link.clone(),
+        let fall = match &w.status {
+            crate::walk::Status::Fallen { time, reason } => Some((*time, reason.as_str())),
+            crate::walk::Status::Walking => None,
         };
-        if let crate::walk::Status::Fallen { time, reason } = &w.status {
-            return fail(format!("fell at {time:.3} s: {reason}"));
-        }
-        let t_end = p.until.unwrap_or(0.0);
-        let tol = self.opts.tolerance_mps;
-        let m = msms_after(&w.metrics.steps, t_push);
-        let out = |v: f64| (v - v_ref).abs() > tol;
-        let window: Vec<&(f64, f64)> = m
-            .iter()
-            .filter(|x| x.0 >= t_end - self.opts.settled_window_s)
-            .collect();
-        if window.is_empty() {
-            return fail(format!(
-                "no MSM in the last {} s",
-                self.opts.settled_window_s
-            ));
-        }
-        if let Some(x) = window.iter().find(|x| out(x.1)) {
-            return fail(format!(
-                "MSM speed {:.3} m/s at {:.2} s, outside {:.3} ± {tol} m/s",
-                x.1, x.0, v_ref
-            ));
-        }
-        let steps = m.iter().rposition(|x| out(x.1)).map_or(0, |k| k + 1);
+        let band = Band {
+            v_ref,
+            tolerance: self.opts.tolerance_mps,
+            window_start: p.until.unwrap_or(0.0) - self.opts.settled_window_s,
+            window_s: self.opts.settled_window_s,
+        };
+        let verdict = band.verdict(fall, &msms_after(&w.metrics.steps, t_push));
         Trial {
             impulse_ns: impulse,
-            survived: true,
-            why: None,
-            steps_to_recover: Some(steps),
-            link,
+            survived: verdict.is_ok(),
+            steps_to_recover: verdict.as_ref().ok().copied(),
+            why: verdict.err().map(|e| e.to_string()),
+            link: fragment(p),
         }
+    }
+}
+
+/// Why a push was not survived (a [`Trial`]'s `why`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+enum Unsurvived {
+    /// The walker fell.
+    #[error("fell at {time:.3} s: {reason}")]
+    Fell {
+        /// When, s.
+        time: f64,
+        /// The walk's fall reason.
+        reason: String,
+    },
+    /// The trial's last part had no MSM to judge.
+    #[error("no MSM in the last {window_s} s")]
+    NoMsm {
+        /// The window's length, s.
+        window_s: f64,
+    },
+    /// An MSM of the last part outside the band.
+    #[error("MSM speed {speed:.3} m/s at {time:.2} s, outside {v_ref:.3} ± {tolerance} m/s")]
+    OutOfBand {
+        /// Its speed, m/s.
+        speed: f64,
+        /// Its time, s.
+        time: f64,
+        /// The reference, m/s.
+        v_ref: f64,
+        /// The band's half width, m/s.
+        tolerance: f64,
+    },
+}
+
+/// The survival rule of the module docs on a walk's record: the speed band around the
+/// reference and the window at the end of the trial in which every MSM must lie in it.
+#[derive(Clone, Copy, Debug)]
+struct Band {
+    /// The reference MSM speed, m/s.
+    v_ref: f64,
+    /// Half the band's width, m/s.
+    tolerance: f64,
+    /// Where the settled window starts, s (the trial's end less its length).
+    window_start: f64,
+    /// Its length, s (for the message).
+    window_s: f64,
+}
+
+impl Band {
+    fn out(&self, v: f64) -> bool {
+        // NaN is out: a speed that is not a number is not in any band.
+        let off = (v - self.v_ref).abs();
+        off.is_nan() || off > self.tolerance
+    }
+
+    /// The steps to recover if the walk survived, else why not. `fall` is the fall's time and
+    /// reason, `msms` the (time, speed) of every MSM after the push started, in order.
+    fn verdict(&self, fall: Option<(f64, &str)>, msms: &[(f64, f64)]) -> Result<usize, Unsurvived> {
+        if let Some((time, reason)) = fall {
+            return Err(Unsurvived::Fell {
+                time,
+                reason: reason.to_string(),
+            });
+        }
+        let mut window = msms.iter().filter(|x| x.0 >= self.window_start).peekable();
+        if window.peek().is_none() {
+            return Err(Unsurvived::NoMsm {
+                window_s: self.window_s,
+            });
+        }
+        if let Some(&(time, speed)) = window.find(|x| self.out(x.1)) {
+            return Err(Unsurvived::OutOfBand {
+                speed,
+                time,
+                v_ref: self.v_ref,
+                tolerance: self.tolerance,
+            });
+        }
+        Ok(msms
+            .iter()
+            .rposition(|x| self.out(x.1))
+            .map_or(0, |k| k + 1))
     }
 }
 
@@ -372,12 +422,55 @@ pub fn search(prep: &Prepared, i: usize, dir: Direction) -> Result<Search, Error
         ));
     }
     let (v_ref, reference) = prep.reference(i)?;
+    let f = threshold(reference, prep.opts.resolution_ns, |x| {
+        prep.trial(i, dir.sign() * x, v_ref)
+    })?;
+    let cdt = prep.preset.control.control_dt;
+    Ok(Search {
+        phase_index: i,
+        phase: prep.phases[i].0,
+        time_s: sample_time(prep.phases[i].1, cdt),
+        direction: dir,
+        max_ns: f.passed,
+        failed_ns: f.failed,
+        steps_to_recover: f.best.steps_to_recover.unwrap_or(0),
+        link_survived: f.best.link,
+        failed_why: f.worst.as_ref().and_then(|w| w.why.clone()),
+        link_failed: f.worst.map(|w| w.link),
+        reference_msm_mps: v_ref,
+        trials: f.trials + 1,
+    })
+}
+
+/// What the bisection over pushes found: the threshold, the largest push survived and the
+/// smallest failing one above it.
+#[derive(Debug)]
+struct Found {
+    /// The largest magnitude known to pass, N·s.
+    passed: f64,
+    /// The smallest known to fail above it (None when the largest allowed passed).
+    failed: Option<f64>,
+    /// The trial of the largest survived push (the reference when none did).
+    best: Trial,
+    /// The trial of the smallest failing push above `passed`.
+    worst: Option<Trial>,
+    /// Trials made (the reference not counted).
+    trials: usize,
+}
+
+/// [`bisect::largest_passing`] over `trial` (a push of the magnitude given, in the search's
+/// direction), from `16 · resolution` up to [`MAX_PUSH_IMPULSE`], keeping the trials that bound
+/// the answer. `reference` is the walk without a push, the answer when no push is survived.
+fn threshold(
+    reference: Trial,
+    resolution: f64,
+    mut trial: impl FnMut(f64) -> Trial,
+) -> Result<Found, Error> {
     let mut best = reference;
     let mut worst: Option<Trial> = None;
-    let res = prep.opts.resolution_ns;
     let th = bisect::largest_passing(
         |x| {
-            let t = prep.trial(i, dir.sign() * x, v_ref);
+            let t = trial(x);
             let ok = t.survived;
             if ok {
                 if t.impulse_ns.abs() >= best.impulse_ns.abs() {
@@ -391,26 +484,18 @@ pub fn search(prep: &Prepared, i: usize, dir: Direction) -> Result<Search, Error
             }
             Ok(ok)
         },
-        res * 16.0,
+        resolution * 16.0,
         MAX_PUSH_IMPULSE,
-        res,
+        resolution,
     )?;
     // Only failures above the largest survived push bound the answer.
     let worst = worst.filter(|w| w.impulse_ns.abs() > th.passed);
-    let cdt = prep.preset.control.control_dt;
-    Ok(Search {
-        phase_index: i,
-        phase: prep.phases[i].0,
-        time_s: sample_time(prep.phases[i].1, cdt),
-        direction: dir,
-        max_ns: th.passed,
-        failed_ns: th.failed,
-        steps_to_recover: best.steps_to_recover.unwrap_or(0),
-        link_survived: best.link,
-        failed_why: worst.as_ref().and_then(|w| w.why.clone()),
-        link_failed: worst.map(|w| w.link),
-        reference_msm_mps: v_ref,
-        trials: th.trials + 1,
+    Ok(Found {
+        passed: th.passed,
+        failed: th.failed,
+        best,
+        worst,
+        trials: th.trials,
     })
 }
 
@@ -495,15 +580,140 @@ pub fn report(prep: &Prepared, searches: &[Search]) -> Result<PushReport, Error>
     })
 }
 
-/// Every search in order, one after the other (front ends with threads run [`search`] in
-/// parallel instead).
-pub fn run_all(p: &Preset, opts: &PushOptions) -> Result<PushReport, Error> {
-    let prep = prepare(p, opts)?;
-    let mut s = Vec::with_capacity(2 * opts.phases);
-    for i in 0..opts.phases {
-        for d in [Direction::Forward, Direction::Backward] {
-            s.push(search(&prep, i, d)?);
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A band of ±0.25 m/s around 0.5 m/s (both exact in binary, so the edges are exact) whose
+    /// window starts at 10 s.
+    const BAND: Band = Band {
+        v_ref: 0.5,
+        tolerance: 0.25,
+        window_start: 10.0,
+        window_s: 5.0,
+    };
+
+    #[test]
+    fn the_survival_rule_on_scripted_walks() {
+        // Out of the band after the push (MSMs 2, 3 and 5), back in it from MSM 6 on, and every
+        // MSM from 10 s on inside it: survived, 5 steps to recover.
+        let msms = [
+            (5.0, 0.6),
+            (5.5, 0.8),
+            (6.0, 0.1),
+            (6.5, 0.5),
+            (7.0, 0.76),
+            (7.5, 0.74),
+            (10.0, 0.75),
+            (12.0, 0.25),
+            (14.0, 0.5),
+        ];
+        assert_eq!(BAND.verdict(None, &msms), Ok(5));
+        // The band's edges are inside it; just beyond is out, and NaN is out.
+        assert_eq!(BAND.verdict(None, &[(11.0, 0.75), (12.0, 0.25)]), Ok(0));
+        let beyond = BAND.verdict(None, &[(11.0, 0.5), (12.0, 0.7500001)]);
+        assert_eq!(
+            beyond,
+            Err(Unsurvived::OutOfBand {
+                speed: 0.7500001,
+                time: 12.0,
+                v_ref: 0.5,
+                tolerance: 0.25
+            })
+        );
+        assert_eq!(
+            beyond.unwrap_err().to_string(),
+            "MSM speed 0.750 m/s at 12.00 s, outside 0.500 ± 0.25 m/s"
+        );
+        assert!(BAND.verdict(None, &[(11.0, f64::NAN)]).is_err());
+        // Out of the band before the window only: survived, the steps counted.
+        assert_eq!(BAND.verdict(None, &[(9.9, 0.0), (10.0, 0.5)]), Ok(1));
+        // A fall fails whatever the speeds; so does a window without an MSM.
+        let fell = BAND.verdict(Some((7.25, "hip below 0.3 m")), &msms);
+        assert_eq!(
+            fell.unwrap_err().to_string(),
+            "fell at 7.250 s: hip below 0.3 m"
+        );
+        let none = BAND.verdict(None, &[(5.0, 0.5), (9.99, 0.5)]);
+        assert_eq!(none, Err(Unsurvived::NoMsm { window_s: 5.0 }));
+        assert_eq!(
+            BAND.verdict(None, &[]),
+            Err(Unsurvived::NoMsm { window_s: 5.0 })
+        );
+    }
+
+    /// A scripted walker that survives pushes up to `limit` N·s (magnitude), recovering in one
+    /// step per 4 N·s, with the push written into its link as the real trials do.
+    fn scripted(limit: f64, sign: f64) -> impl FnMut(f64) -> Trial {
+        move |x: f64| {
+            let ok = x <= limit;
+            Trial {
+                impulse_ns: sign * x,
+                survived: ok,
+                why: (!ok).then(|| format!("{x} > {limit}")),
+                steps_to_recover: ok.then(|| (x / 4.0) as usize),
+                link: format!("push={}", sign * x),
+            }
         }
     }
-    report(&prep, &s)
+
+    fn reference() -> Trial {
+        Trial {
+            impulse_ns: 0.0,
+            survived: true,
+            why: None,
+            steps_to_recover: Some(0),
+            link: "push=0".into(),
+        }
+    }
+
+    #[test]
+    fn the_search_finds_a_known_threshold_and_keeps_its_bounding_trials() {
+        for sign in [1.0, -1.0] {
+            let f = threshold(reference(), 0.5, scripted(23.3, sign)).unwrap();
+            // 8, 16 pass, 32 fails; 24 fails, 20, 22, 23 pass, 23.5 fails.
+            assert_eq!((f.passed, f.failed), (23.0, Some(23.5)), "{sign}");
+            assert_eq!(f.trials, 8);
+            assert_eq!(f.best.impulse_ns, sign * 23.0);
+            assert_eq!(f.best.link, format!("push={}", sign * 23.0));
+            assert_eq!(f.best.steps_to_recover, Some(5));
+            let w = f.worst.unwrap();
+            assert_eq!(w.link, format!("push={}", sign * 23.5));
+            assert_eq!(w.why.as_deref(), Some("23.5 > 23.3"));
+        }
+    }
+
+    #[test]
+    fn the_search_at_its_ends() {
+        // Nothing survived: the reference is the best, the smallest failure bounds it.
+        let f = threshold(reference(), 0.5, scripted(-1.0, 1.0)).unwrap();
+        assert_eq!((f.passed, f.failed), (0.0, Some(0.5)));
+        assert_eq!(f.best.link, "push=0");
+        assert_eq!(f.worst.unwrap().link, "push=0.5");
+        // Everything up to the largest push allowed survived: nothing failed.
+        let f = threshold(reference(), 0.5, scripted(MAX_PUSH_IMPULSE, 1.0)).unwrap();
+        assert_eq!((f.passed, f.failed), (MAX_PUSH_IMPULSE, None));
+        assert_eq!(f.best.impulse_ns, MAX_PUSH_IMPULSE);
+        assert!(f.worst.is_none());
+    }
+
+    #[test]
+    fn a_walker_that_is_not_monotone_gets_one_of_its_thresholds() {
+        // 8 fails, yet 4 to 7.5 survive, and so would 30 (never tried): the answer is the
+        // threshold between 7.5 and 8, and both runs that bound it are kept.
+        let t = |x: f64| {
+            let ok = !(7.6..30.0).contains(&x);
+            Trial {
+                impulse_ns: x,
+                survived: ok,
+                why: (!ok).then(|| "fell".to_string()),
+                steps_to_recover: ok.then_some(1),
+                link: format!("push={x}"),
+            }
+        };
+        let f = threshold(reference(), 0.5, t).unwrap();
+        assert_eq!((f.passed, f.failed), (7.5, Some(8.0)));
+        assert_eq!(f.best.link, "push=7.5");
+        assert_eq!(f.worst.unwrap().link, "push=8");
+    }
 }

@@ -20,10 +20,7 @@
 //!    its change, in multiplier units, to the level before). The multipliers describe the
 //!    smooth piece around the fixed point; the jumps are what keeps a continuous walk a few
 //!    tenths of a mm/s off the fixed point from step to step, reported as its spread.
-//! 5. If a multiplier is outside the unit circle, or Newton failed, or the walk from the initial
-//!    state ends away from the fixed point, Newton on `P∘P` from the settled walk: a 2-step
-//!    cycle and its multipliers.
-//! 6. On flat ground with a stable fixed point: the gait sensitivity norm ([`maps::gait_sensitivity`])
+//! 5. On flat ground with a stable fixed point: the gait sensitivity norm ([`maps::gait_sensitivity`])
 //!    with step time and step length as gait indicators and one step up or down of the ground
 //!    between the support foot and the next landing as the disturbance `e` (m): `A`, `C` from
 //!    the Jacobian, `B`, `D` from central differences of ±`gsn_height_m`. The ledge is eq. (25)
@@ -31,20 +28,27 @@
 //!    x = 0.5 m, down from plateau 2 (A sin 2) to plateau 3 (A sin 3) at x = 2.5 m, with A set
 //!    so the step is `e` and the support foot half the fixed point's step length before the
 //!    riser.
+//! 6. If a multiplier is outside the unit circle, or Newton failed, or the walk from the initial
+//!    state ends away from the fixed point, Newton on `P∘P` from the settled walk: a 2-step
+//!    cycle and its multipliers.
 //! 7. The basin along the MSM speed: from the fixed point with the hip's speed changed by `dv`
 //!    ([`Section::with_msm_speed`]), a continuous walk of `basin_steps` steps returns when it
 //!    does not fall and its last five MSM speeds are within `basin_tol_mps` of the fixed
 //!    point's. The edges are found by bisection outward from the fixed point
 //!    ([`bisect::largest_passing`]) to `basin_resolution_mps`.
+//!
+//! Each stage is one function; [`fixed_point`] (the tuner's live return map) runs stages 1, 3
+//! and 4 through the same functions as [`analyse`], so its fixed point is the analysis's, bit
+//! for bit, by construction.
 
 use super::bisect::{self, Threshold};
 use super::maps::{self, Multiplier, NewtonOptions};
-use super::section::{crossings, Section, COORDS, DIM, INDICATORS, SCALES};
+use super::section::{crossings, Crossing, Section, COORDS, DIM, INDICATORS, SCALES};
 use crate::error::Error;
 use crate::metrics::SETTLE_STEPS;
 use crate::preset::{fragment, Preset};
 use crate::terrain::{Terrain, TerrainKind};
-use crate::walk::Walker;
+use crate::walk::{WalkSetup, Walker};
 use nalgebra::DVector;
 use serde::Serialize;
 
@@ -352,31 +356,7 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         ));
     }
     let setup = p.setup();
-    let mut r = StabilityReport {
-        preset: fragment(p),
-        terrain: p.terrain.kind_name(),
-        periodic: periodic(&setup.terrain),
-        coordinates: COORDS,
-        scales: SCALES,
-        fixed_point: None,
-        fixed_point_exact: None,
-        residual: None,
-        newton_history: Vec::new(),
-        floquet: Vec::new(),
-        spectral_radius: None,
-        stable: None,
-        fd: None,
-        two_step: None,
-        gsn: None,
-        gsn_parts: None,
-        basin_msm_speed_mps: None,
-        basin: None,
-        return_map: Vec::new(),
-        walk_msm_speeds_mps: Vec::new(),
-        spread: None,
-        notes: Vec::new(),
-        evaluations: 0,
-    };
+    let mut r = StabilityReport::empty(p, &setup);
     if let Some(what) = step_memory(&setup.control.ext) {
         r.notes.push(format!(
             "the controller carries memory from step to step that the section state does not hold ({what}): the map analysed restarts it at every MSM as a fresh controller has it, so its fixed point and multipliers are not the walk's"
@@ -384,8 +364,7 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
     }
 
     // 1–2: the walk from the initial state: its return map, its spread, Newton's start.
-    let mut w = Walker::new(&setup)?;
-    let (walk, fall) = crossings(&mut w, usize::MAX, opts.spread_duration_s);
+    let (walk, fall) = walk_from_start(&setup, opts)?;
     r.walk_msm_speeds_mps = walk.iter().map(|c| c.msm_speed).collect();
     r.spread = spread(&r.walk_msm_speeds_mps);
     if let Some(reason) = &fall {
@@ -411,54 +390,195 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         ));
         return Ok(r);
     }
-    let last = walk[opts.settle_steps - 1];
-    let section = Section::new(&setup, last.x_c)?;
     let mut count = 0usize;
-    let mut f = |z: &[f64]| {
-        count += 1;
-        section.map(z)
-    };
+    let one = one_step(&setup, &walk, opts, &mut count)?;
+    let unstable_or_missing = report_one_step(&mut r, &one, opts, &mut count)?;
+    two_step_stage(
+        &mut r,
+        &one.section,
+        &walk,
+        unstable_or_missing,
+        opts,
+        &mut count,
+    )?;
+    basin_stage(&mut r, &one.section, opts, &mut count)?;
+    r.evaluations = count;
+    Ok(r)
+}
 
-    // 3: Newton.
-    let newton = maps::newton(&mut f, &last.z, &SCALES, &opts.newton)?;
+impl StabilityReport {
+    /// The report of `p` before any stage has run: nothing found, no notes.
+    fn empty(p: &Preset, setup: &WalkSetup) -> Self {
+        StabilityReport {
+            preset: fragment(p),
+            terrain: p.terrain.kind_name(),
+            periodic: periodic(&setup.terrain),
+            coordinates: COORDS,
+            scales: SCALES,
+            fixed_point: None,
+            fixed_point_exact: None,
+            residual: None,
+            newton_history: Vec::new(),
+            floquet: Vec::new(),
+            spectral_radius: None,
+            stable: None,
+            fd: None,
+            two_step: None,
+            gsn: None,
+            gsn_parts: None,
+            basin_msm_speed_mps: None,
+            basin: None,
+            return_map: Vec::new(),
+            walk_msm_speeds_mps: Vec::new(),
+            spread: None,
+            notes: Vec::new(),
+            evaluations: 0,
+        }
+    }
+}
+
+/// Stage 1: the walk from the initial state, crossing by crossing, and its fall if it fell.
+fn walk_from_start(
+    setup: &WalkSetup,
+    opts: &StabilityOptions,
+) -> Result<(Vec<Crossing>, Option<String>), Error> {
+    let mut w = Walker::new(setup)?;
+    Ok(crossings(&mut w, usize::MAX, opts.spread_duration_s))
+}
+
+/// The return map `P` of `section`, counting its evaluations in `count`.
+fn counted<'a>(
+    section: &'a Section,
+    count: &'a mut usize,
+) -> impl FnMut(&[f64]) -> Result<Vec<f64>, Error> + 'a {
+    move |z: &[f64]| {
+        *count += 1;
+        section.map(z)
+    }
+}
+
+/// What stage 3 found: the section through the settled walk's crossing, Newton's result on it
+/// and the fixed point, when Newton converged or stalled within [`ROUGH_TOL`].
+struct OneStep {
+    section: Section,
+    newton: maps::NewtonResult,
+    fixed: Option<FixedPoint>,
+}
+
+/// Stage 3: Newton on `P(z) = z` from crossing `settle_steps` of `walk` (which has that many),
+/// on the section through that crossing's support foot.
+fn one_step(
+    setup: &WalkSetup,
+    walk: &[Crossing],
+    opts: &StabilityOptions,
+    count: &mut usize,
+) -> Result<OneStep, Error> {
+    let last = walk[opts.settle_steps - 1];
+    let section = Section::new(setup, last.x_c)?;
+    let newton = maps::newton(
+        &mut counted(&section, count),
+        &last.z,
+        &SCALES,
+        &opts.newton,
+    )?;
+    let fixed = if newton.converged || newton.residual <= ROUGH_TOL {
+        Some(point_at(&section, to_state(&newton.z))?.0)
+    } else {
+        None
+    };
+    Ok(OneStep {
+        section,
+        newton,
+        fixed,
+    })
+}
+
+/// The point `z` of a periodic gait on `section` with the step that follows it (and that step's
+/// crossing).
+fn point_at(section: &Section, z: [f64; DIM]) -> Result<(FixedPoint, Crossing), Error> {
+    let c = section.step(&z)?;
+    let fp = FixedPoint {
+        state: Named(z),
+        msm_speed_mps: section.msm_speed(&z)?,
+        step_time_s: c.step_time,
+        step_length_m: c.step_length,
+    };
+    Ok((fp, c))
+}
+
+/// Stage 4's multipliers of a map at its fixed point, with the Jacobian they came from.
+struct Floquet {
+    check: maps::CheckedJacobian,
+    multipliers: Vec<Multiplier>,
+    radius: f64,
+}
+
+impl Floquet {
+    fn fd(&self) -> FdCheck {
+        FdCheck {
+            eps: self.check.eps,
+            change: self.check.change,
+            converged: self.check.converged,
+            levels: self.check.levels.clone(),
+        }
+    }
+}
+
+/// Stage 4 (and 6 for `P∘P`): the multipliers of `map` at its fixed point `z`, from the
+/// checked central-difference Jacobian.
+fn floquet<F>(map: &mut F, z: &[f64; DIM], opts: &StabilityOptions) -> Result<Floquet, Error>
+where
+    F: FnMut(&[f64]) -> Result<Vec<f64>, Error>,
+{
+    let check = maps::checked_jacobian(map, z, &SCALES, &opts.eps, opts.fd_tol)?;
+    let multipliers = maps::multipliers(&maps::state_block(&check.jacobian, DIM))?;
+    let radius = maps::spectral_radius(&multipliers);
+    Ok(Floquet {
+        check,
+        multipliers,
+        radius,
+    })
+}
+
+/// Stages 3–5 into the report: Newton's outcome, the multipliers and the gait sensitivity norm.
+/// Returns whether the 1-step fixed point is unstable or missing.
+fn report_one_step(
+    r: &mut StabilityReport,
+    one: &OneStep,
+    opts: &StabilityOptions,
+    count: &mut usize,
+) -> Result<bool, Error> {
+    let newton = &one.newton;
     r.residual = Some(newton.residual);
     r.newton_history = newton.history.clone();
-    let found = newton.converged || newton.residual <= ROUGH_TOL;
-    r.fixed_point_exact = found.then_some(newton.converged);
-    let mut unstable_or_missing = !found;
-    if found {
-        let z: [f64; DIM] = to_state(&newton.z);
-        let c = section.step(&z)?;
-        r.fixed_point = Some(FixedPoint {
-            state: Named(z),
-            msm_speed_mps: section.msm_speed(&z)?,
-            step_time_s: c.step_time,
-            step_length_m: c.step_length,
-        });
+    r.fixed_point_exact = one.fixed.as_ref().map(|_| newton.converged);
+    let mut unstable_or_missing = one.fixed.is_none();
+    if let Some(fp) = &one.fixed {
+        r.fixed_point = Some(fp.clone());
         // 4: the multipliers.
-        let j = maps::checked_jacobian(&mut f, &z, &SCALES, &opts.eps, opts.fd_tol)?;
-        let a = maps::state_block(&j.jacobian, DIM);
-        let m = maps::multipliers(&a)?;
-        let radius = maps::spectral_radius(&m);
-        r.floquet = m;
-        r.spectral_radius = Some(radius);
-        r.stable = Some(radius < 1.0);
-        unstable_or_missing = radius >= 1.0;
-        if !j.converged {
+        let fl = floquet(&mut counted(&one.section, count), &fp.state.0, opts)?;
+        r.floquet = fl.multipliers.clone();
+        r.spectral_radius = Some(fl.radius);
+        r.stable = Some(fl.radius < 1.0);
+        unstable_or_missing = fl.radius >= 1.0;
+        if !fl.check.converged {
             r.notes.push(format!(
                 "the multipliers did not converge in the finite-difference step: neighbouring steps differ by {:.2e} at best",
-                j.change
+                fl.check.change
             ));
         }
-        r.fd = Some(FdCheck {
-            eps: j.eps,
-            change: j.change,
-            converged: j.converged,
-            levels: j.levels.clone(),
-        });
-        // 6: the gait sensitivity norm.
-        if radius < 1.0 {
-            match gsn(&section, &z, c.step_length, &j.jacobian, opts, &mut count) {
+        r.fd = Some(fl.fd());
+        // 5: the gait sensitivity norm.
+        if fl.radius < 1.0 {
+            let section = &one.section;
+            match gsn(
+                section,
+                &fp.state.0,
+                fp.step_length_m,
+                &fl.check.jacobian,
+                opts,
+                count,
+            ) {
                 Ok(Some(g)) => {
                     r.gsn = Some(g.norm);
                     r.gsn_parts = Some(g);
@@ -466,7 +586,7 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
                 Ok(None) => {}
                 Err(e) => r.notes.push(format!("gait sensitivity norm: {e}")),
             }
-            if setup.terrain.kind() == TerrainKind::Slope {
+            if section.setup().terrain.kind() == TerrainKind::Slope {
                 r.notes.push(
                     "the gait sensitivity norm's ground-height step is defined on flat ground only"
                         .into(),
@@ -479,16 +599,26 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
             newton.residual, newton.iterations
         ));
     }
-    if found && !newton.converged {
+    if one.fixed.is_some() && !newton.converged {
         r.notes.push(format!(
             "the fixed point holds to a scaled residual of {:.2e}, not Newton's {:.0e}: the map jumps there (a touchdown crossing a control sample)",
             newton.residual, opts.newton.tol
         ));
     }
+    Ok(unstable_or_missing)
+}
 
-    // 5: the 2-step cycle: when the 1-step one is unstable or missing, and also when the walk
-    // itself ends elsewhere (a stable fixed point can have a basin narrower than the walk's
-    // own start, which then settles in a limp).
+/// Stage 6: the 2-step cycle, when the 1-step one is unstable or missing, and also when the
+/// walk itself ends elsewhere (a stable fixed point can have a basin narrower than the walk's
+/// own start, which then settles in a limp).
+fn two_step_stage(
+    r: &mut StabilityReport,
+    section: &Section,
+    walk: &[Crossing],
+    unstable_or_missing: bool,
+    opts: &StabilityOptions,
+    count: &mut usize,
+) -> Result<(), Error> {
     let walk_elsewhere = r.fixed_point.as_ref().is_some_and(|fp| {
         walk[walk.len().saturating_sub(5)..]
             .iter()
@@ -500,117 +630,111 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
             opts.basin_tol_mps
         ));
     }
-    if unstable_or_missing || walk_elsewhere {
-        let mut g = |z: &[f64]| {
-            count += 2;
-            let a = section.step(z)?;
-            section.map(&a.z)
-        };
-        let start = walk[opts.settle_steps - 2].z;
-        let n2 = maps::newton(&mut g, &start, &SCALES, &opts.newton)?;
-        let mut two = TwoStep {
-            fixed_points: None,
-            residual: n2.residual,
-            iterations: n2.iterations,
-            floquet: Vec::new(),
-            spectral_radius: None,
-            stable: None,
-            fd: None,
-            exact: false,
-        };
-        two.exact = n2.converged;
-        if n2.converged || n2.residual <= ROUGH_TOL {
-            let za = to_state(&n2.z);
-            let ca = section.step(&za)?;
-            let cb = section.step(&ca.z)?;
-            two.fixed_points = Some([
-                FixedPoint {
-                    state: Named(za),
-                    msm_speed_mps: section.msm_speed(&za)?,
-                    step_time_s: ca.step_time,
-                    step_length_m: ca.step_length,
-                },
-                FixedPoint {
-                    state: Named(ca.z),
-                    msm_speed_mps: ca.msm_speed,
-                    step_time_s: cb.step_time,
-                    step_length_m: cb.step_length,
-                },
-            ]);
-            let j = maps::checked_jacobian(&mut g, &za, &SCALES, &opts.eps, opts.fd_tol)?;
-            let m = maps::multipliers(&maps::state_block(&j.jacobian, DIM))?;
-            let radius = maps::spectral_radius(&m);
-            two.floquet = m;
-            two.spectral_radius = Some(radius);
-            two.stable = Some(radius < 1.0);
-            two.fd = Some(FdCheck {
-                eps: j.eps,
-                change: j.change,
-                converged: j.converged,
-                levels: j.levels,
-            });
-        } else {
-            r.notes.push(format!(
-                "no 2-step cycle either: scaled residual {:.2e}",
-                n2.residual
-            ));
-        }
-        r.two_step = Some(two);
+    if !(unstable_or_missing || walk_elsewhere) {
+        return Ok(());
     }
-
-    // 7: the basin and the return map along the MSM speed.
-    if let (Some(fp), Some(true)) = (&r.fixed_point, r.stable) {
-        let z = fp.state.0;
-        let v_star = fp.msm_speed_mps;
-        let returns = |dv: f64, count: &mut usize| -> Result<bool, Error> {
-            *count += 1;
-            let Ok(zp) = section.with_msm_speed(&z, dv) else {
-                return Ok(false);
-            };
-            let Ok(mut w) = section.walker(&zp) else {
-                return Ok(false);
-            };
-            let n = opts.basin_steps;
-            let (c, fall) = crossings(&mut w, n, n as f64 * super::section::MAX_STEP_TIME);
-            Ok(fall.is_none()
-                && c.len() == n
-                && c[n - 5..]
-                    .iter()
-                    .all(|c| (c.msm_speed - v_star).abs() <= opts.basin_tol_mps))
+    let mut g = |z: &[f64]| {
+        *count += 2;
+        let a = section.step(z)?;
+        section.map(&a.z)
+    };
+    let start = walk[opts.settle_steps - 2].z;
+    let n2 = maps::newton(&mut g, &start, &SCALES, &opts.newton)?;
+    let mut two = TwoStep {
+        fixed_points: None,
+        residual: n2.residual,
+        iterations: n2.iterations,
+        floquet: Vec::new(),
+        spectral_radius: None,
+        stable: None,
+        fd: None,
+        exact: n2.converged,
+    };
+    if n2.converged || n2.residual <= ROUGH_TOL {
+        let za = to_state(&n2.z);
+        let (a, ca) = point_at(section, za)?;
+        let cb = section.step(&ca.z)?;
+        let b = FixedPoint {
+            state: Named(ca.z),
+            msm_speed_mps: ca.msm_speed,
+            step_time_s: cb.step_time,
+            step_length_m: cb.step_length,
         };
-        let res = opts.basin_resolution_mps;
-        let start = (res * 8.0).min(1.5);
-        let faster = bisect::largest_passing(|x| returns(x, &mut count), start, 1.5, res)?;
-        let slower_max = (v_star - res).max(start);
-        let slower = bisect::largest_passing(|x| returns(-x, &mut count), start, slower_max, res)?;
-        r.basin_msm_speed_mps = Some([v_star - slower.passed, v_star + faster.passed]);
-        if slower.passed == 0.0 || faster.passed == 0.0 {
-            r.notes.push(format!(
-                "the basin is narrower than {res} m/s on at least one side: no walk from a speed that far off returned"
-            ));
-        }
-        r.basin = Some(Basin {
-            slower,
-            faster,
-            tolerance_mps: opts.basin_tol_mps,
-            steps: opts.basin_steps,
-        });
-        // The return map over the basin and a little beyond.
-        let lo = (v_star - slower.failed.unwrap_or(slower.passed) - 0.05).max(0.05);
-        let hi = v_star + faster.failed.unwrap_or(faster.passed) + 0.05;
-        let n = opts.return_map_points.max(2);
-        for i in 0..n {
-            let v = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-            count += 1;
-            if let Ok(zp) = section.with_msm_speed(&z, v - v_star) {
-                if let Ok(c) = section.step(&zp) {
-                    r.return_map.push([v, c.msm_speed]);
-                }
+        two.fixed_points = Some([a, b]);
+        let fl = floquet(&mut g, &za, opts)?;
+        two.fd = Some(fl.fd());
+        two.spectral_radius = Some(fl.radius);
+        two.stable = Some(fl.radius < 1.0);
+        two.floquet = fl.multipliers;
+    } else {
+        r.notes.push(format!(
+            "no 2-step cycle either: scaled residual {:.2e}",
+            n2.residual
+        ));
+    }
+    r.two_step = Some(two);
+    Ok(())
+}
+
+/// Stage 7: the basin and the return map along the MSM speed, around a stable fixed point.
+fn basin_stage(
+    r: &mut StabilityReport,
+    section: &Section,
+    opts: &StabilityOptions,
+    count: &mut usize,
+) -> Result<(), Error> {
+    let (Some(fp), Some(true)) = (&r.fixed_point, r.stable) else {
+        return Ok(());
+    };
+    let z = fp.state.0;
+    let v_star = fp.msm_speed_mps;
+    let returns = |dv: f64, count: &mut usize| -> Result<bool, Error> {
+        *count += 1;
+        let Ok(zp) = section.with_msm_speed(&z, dv) else {
+            return Ok(false);
+        };
+        let Ok(mut w) = section.walker(&zp) else {
+            return Ok(false);
+        };
+        let n = opts.basin_steps;
+        let (c, fall) = crossings(&mut w, n, n as f64 * super::section::MAX_STEP_TIME);
+        Ok(fall.is_none()
+            && c.len() == n
+            && c[n - 5..]
+                .iter()
+                .all(|c| (c.msm_speed - v_star).abs() <= opts.basin_tol_mps))
+    };
+    let res = opts.basin_resolution_mps;
+    let start = (res * 8.0).min(1.5);
+    let faster = bisect::largest_passing(|x| returns(x, count), start, 1.5, res)?;
+    let slower_max = (v_star - res).max(start);
+    let slower = bisect::largest_passing(|x| returns(-x, count), start, slower_max, res)?;
+    r.basin_msm_speed_mps = Some([v_star - slower.passed, v_star + faster.passed]);
+    if slower.passed == 0.0 || faster.passed == 0.0 {
+        r.notes.push(format!(
+            "the basin is narrower than {res} m/s on at least one side: no walk from a speed that far off returned"
+        ));
+    }
+    r.basin = Some(Basin {
+        slower,
+        faster,
+        tolerance_mps: opts.basin_tol_mps,
+        steps: opts.basin_steps,
+    });
+    // The return map over the basin and a little beyond.
+    let lo = (v_star - slower.failed.unwrap_or(slower.passed) - 0.05).max(0.05);
+    let hi = v_star + faster.failed.unwrap_or(faster.passed) + 0.05;
+    let n = opts.return_map_points.max(2);
+    for i in 0..n {
+        let v = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+        *count += 1;
+        if let Ok(zp) = section.with_msm_speed(&z, v - v_star) {
+            if let Ok(c) = section.step(&zp) {
+                r.return_map.push([v, c.msm_speed]);
             }
         }
     }
-    r.evaluations = count;
-    Ok(r)
+    Ok(())
 }
 
 /// The fixed point alone, as [`analyse`] finds it (the same walk, Newton and convergence check,
@@ -634,7 +758,7 @@ pub struct QuickFixedPoint {
     pub note: Option<String>,
 }
 
-/// [`QuickFixedPoint`] of `p`.
+/// [`QuickFixedPoint`] of `p`: stages 1, 3 and 4 of [`analyse`], through the same functions.
 pub fn fixed_point(p: &Preset, opts: &StabilityOptions) -> Result<QuickFixedPoint, Error> {
     check_options(opts)?;
     p.validate()?;
@@ -663,8 +787,7 @@ pub fn fixed_point(p: &Preset, opts: &StabilityOptions) -> Result<QuickFixedPoin
         ));
         return Ok(q);
     }
-    let mut w = Walker::new(&setup)?;
-    let (walk, fall) = crossings(&mut w, usize::MAX, opts.spread_duration_s);
+    let (walk, fall) = walk_from_start(&setup, opts)?;
     if let Some(reason) = fall {
         q.note = Some(format!(
             "the walk falls after {} steps: {reason}",
@@ -676,31 +799,20 @@ pub fn fixed_point(p: &Preset, opts: &StabilityOptions) -> Result<QuickFixedPoin
         q.note = Some(format!("the walk takes only {} steps", walk.len()));
         return Ok(q);
     }
-    let last = walk[opts.settle_steps - 1];
-    let section = Section::new(&setup, last.x_c)?;
-    let mut f = |z: &[f64]| section.map(z);
-    let newton = maps::newton(&mut f, &last.z, &SCALES, &opts.newton)?;
-    q.residual = Some(newton.residual);
-    if !(newton.converged || newton.residual <= ROUGH_TOL) {
+    let mut count = 0;
+    let one = one_step(&setup, &walk, opts, &mut count)?;
+    q.residual = Some(one.newton.residual);
+    let Some(fp) = one.fixed else {
         q.note = Some(format!(
             "Newton found no 1-step fixed point (scaled residual {:.1e})",
-            newton.residual
+            one.newton.residual
         ));
         return Ok(q);
-    }
-    q.exact = Some(newton.converged);
-    let z = to_state(&newton.z);
-    let c = section.step(&z)?;
-    q.fixed_point = Some(FixedPoint {
-        state: Named(z),
-        msm_speed_mps: section.msm_speed(&z)?,
-        step_time_s: c.step_time,
-        step_length_m: c.step_length,
-    });
-    let j = maps::checked_jacobian(&mut f, &z, &SCALES, &opts.eps, opts.fd_tol)?;
-    q.spectral_radius = Some(maps::spectral_radius(&maps::multipliers(
-        &maps::state_block(&j.jacobian, DIM),
-    )?));
+    };
+    q.exact = Some(one.newton.converged);
+    let fl = floquet(&mut counted(&one.section, &mut count), &fp.state.0, opts)?;
+    q.spectral_radius = Some(fl.radius);
+    q.fixed_point = Some(fp);
     Ok(q)
 }
 
