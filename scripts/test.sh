@@ -9,6 +9,25 @@ source scripts/env.sh
 
 step() { printf '\n==> %s\n' "$*"; }
 
+# Variables the tests read that would narrow what runs (BIPED_PRESET_CASES=0 runs no random
+# preset, BIPED_BACKENDS=webgl2 drops WebGPU), change which cases run (BIPED_PRESET_SEED), or
+# point the tests at another build than the one this script makes (BIPED_BIN, BIPED_DIST,
+# BIPED_NODE_PKG, WEB_BUILD_BIN): a run with any of them set is not the whole suite, so it is
+# refused. To run a part alone with them, run that part's command (docs/testing.md).
+for v in BIPED_PRESET_CASES BIPED_PRESET_SEED BIPED_BACKENDS BIPED_BIN BIPED_DIST BIPED_NODE_PKG WEB_BUILD_BIN; do
+  if [ -n "${!v:-}" ]; then
+    echo "scripts/test.sh: $v is set (${!v}); it would narrow the tests or test another build: unset it (docs/testing.md runs a part alone)" >&2
+    exit 2
+  fi
+done
+# Set by a cluster or a shell, never meant for the tests: a Slurm array task's or a Kubernetes
+# Indexed Job's index would make `biped sweep` in the CLI tests run one shard, and PROPTEST_*
+# would change the property tests' runner. Cleared.
+for v in $(compgen -e | grep -E '^(SLURM_ARRAY_TASK_(ID|COUNT|MIN|MAX|STEP)|JOB_COMPLETION_INDEX|PROPTEST_.*)$' || true); do
+  echo "scripts/test.sh: clearing $v"
+  unset "$v"
+done
+
 step "format"
 cargo fmt --all -- --check
 

@@ -342,11 +342,15 @@ fn random_valid_events_round_trip_and_replay() {
                 || matches!(p.key, "kv" | "vdes" | "h1" | "ktor" | "kp" | "mu")
         })
         .collect();
+    // Invalid event lists are rejected and replaced (`prop_assume!`), so every one of the 64
+    // cases is a valid one that ran; `valid` counts them to be sure.
+    let cases = 64;
     let mut runner = TestRunner::new(Config {
-        cases: 64,
+        cases,
         failure_persistence: None,
         ..Config::default()
     });
+    let valid = std::sync::atomic::AtomicU32::new(0);
     runner
         .run(
             &prop::collection::vec(
@@ -387,9 +391,8 @@ fn random_valid_events_round_trip_and_replay() {
                     p.events.push(Event { time, action });
                 }
                 biped_core::events::sort(&mut p.events);
-                if p.validate().is_err() {
-                    return Ok(());
-                }
+                prop_assume!(p.validate().is_ok(), "invalid: {:?}", p.validate());
+                valid.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 let f = fragment(&p);
                 let back = parse_link(&f);
                 prop_assert!(back.notices.is_empty(), "{f}: {:?}", back.notices);
@@ -401,4 +404,5 @@ fn random_valid_events_round_trip_and_replay() {
             },
         )
         .unwrap();
+    assert_eq!(valid.into_inner(), cases, "valid cases run");
 }

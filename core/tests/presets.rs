@@ -146,6 +146,7 @@ fn env(name: &str, default: u64) -> u64 {
 #[test]
 fn random_presets_never_crash() {
     let cases = env("BIPED_PRESET_CASES", 600);
+    assert!(cases > 0, "BIPED_PRESET_CASES=0 would run no random preset");
     let seed = env("BIPED_PRESET_SEED", 0x5EED_B1BE_D000);
     let failures: Vec<String> = (0..cases)
         .into_par_iter()

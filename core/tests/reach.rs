@@ -101,7 +101,9 @@ fn live_changes_do_not_make_robust_fall() {
             if let Some(r) = s.fall_reason {
                 return Some(format!("{}: fell at {:.2} s: {r}", l.name, s.t_end_s));
             }
-            ((o.late_msm_mean - l.v_final).abs() > REACH_MSM_TOLERANCE).then(|| {
+            // NaN (no MSM in the window) fails too.
+            let reached = (o.late_msm_mean - l.v_final).abs() <= REACH_MSM_TOLERANCE;
+            (!reached).then(|| {
                 format!(
                     "{}: MSM mean {:.3} over the last 5 s for {}",
                     l.name, o.late_msm_mean, l.v_final

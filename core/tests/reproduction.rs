@@ -33,6 +33,45 @@ fn msm_band(w: &Walker, target: f64) -> (f64, f64) {
     (lo, hi)
 }
 
+/// The controller's commands beyond the actuator limit over a walk of `t` seconds.
+struct Clipped {
+    /// Control samples with a command beyond the limit.
+    samples: usize,
+    /// Touchdowns in the walk.
+    touchdowns: usize,
+    /// The latest such sample after the touchdown before it, s.
+    max_after_touchdown_s: f64,
+    /// The largest command, N·m.
+    largest_nm: f64,
+}
+
+fn clipped_commands(p: &Preset, t: f64) -> Clipped {
+    let limit = p.sim.torque_limit;
+    let mut c = Clipped {
+        samples: 0,
+        touchdowns: 0,
+        max_after_touchdown_s: 0.0,
+        largest_nm: 0.0,
+    };
+    let (mut support, mut touchdown) = (None, 0.0);
+    let mut w = Walker::new(&p.setup()).unwrap();
+    w.run_until(t, |s| {
+        if support.is_some_and(|x| x != s.support) {
+            touchdown = s.time;
+            c.touchdowns += 1;
+        }
+        support = Some(s.support);
+        let largest = s.ctrl.tau_raw.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+        c.largest_nm = c.largest_nm.max(largest);
+        if largest > limit {
+            c.samples += 1;
+            c.max_after_touchdown_s = c.max_after_touchdown_s.max(s.time - touchdown);
+        }
+    });
+    assert!(!w.fallen());
+    c
+}
+
 #[test]
 fn paper_preset_reproduces_section_4() {
     let (s, w) = walk(&preset("paper", &[]), 20.0);
@@ -56,8 +95,22 @@ fn paper_preset_reproduces_section_4() {
         s.torso_max_abs_recent_rad
     );
     assert!(s.torso_max_abs_rad <= 0.012, "{}", s.torso_max_abs_rad);
-    // Paper: torques within ±150 N·m (the actuator limit holds; the command is clipped to it).
-    assert!(s.tau_max_abs_nm <= 150.0);
+    // Paper: torques within ±150 N·m. What the walker records is after the actuator's clip, so
+    // the claim is about the command: within the limit but for the first few milliseconds after
+    // a landing, when the support hip takes the torso over (a few samples per step).
+    let c = clipped_commands(&preset("paper", &[]), 20.0);
+    assert!(
+        c.max_after_touchdown_s <= 0.006,
+        "a command beyond the limit {} s after a touchdown",
+        c.max_after_touchdown_s
+    );
+    assert!(
+        c.samples <= 3 * c.touchdowns,
+        "{} clipped samples in {} steps",
+        c.samples,
+        c.touchdowns
+    );
+    assert!(c.largest_nm < 250.0, "largest command {} N·m", c.largest_nm);
     // A regular gait, not a limp.
     assert!(
         s.step_length_cv.unwrap_or(f64::NAN) < 0.1,
@@ -121,18 +174,14 @@ fn defaults_generalise_beyond_the_single_case() {
             failures.push(format!("{name}: fell ({:?})", s.fall_reason));
             continue;
         }
-        let err = s.msm_speed_mean_mps.unwrap_or(f64::NAN) - v;
-        if err.abs() > 0.05 {
-            failures.push(format!(
-                "{name}: settled MSM speed {:.3} for {v}",
-                s.msm_speed_mean_mps.unwrap_or(f64::NAN)
-            ));
+        // A walk with no settled MSM or no step length has no speed or regularity to pass.
+        match s.msm_speed_mean_mps {
+            Some(m) if (m - v).abs() <= 0.05 => {}
+            m => failures.push(format!("{name}: settled MSM speed {m:?} for {v}")),
         }
-        if s.step_length_cv.unwrap_or(f64::NAN) > 0.15 {
-            failures.push(format!(
-                "{name}: irregular gait, step CV {:.2}",
-                s.step_length_cv.unwrap_or(f64::NAN)
-            ));
+        match s.step_length_cv {
+            Some(cv) if cv <= 0.15 => {}
+            cv => failures.push(format!("{name}: irregular gait, step CV {cv:?}")),
         }
         // The paper's 0.003 rad is for its own case; elsewhere the torso stays within 0.01 rad.
         if s.torso_max_abs_recent_rad > 0.01 {
