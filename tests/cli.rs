@@ -29,14 +29,49 @@ fn model_prints_the_dynamics_of_table2() {
     }
     assert!(v["com"].is_array());
     assert_eq!(v["energy"]["kinetic"].as_f64().unwrap(), 0.0);
-    let e = &v["energy"];
-    assert!(
-        (e["total"].as_f64().unwrap()
-            - e["potential"].as_f64().unwrap()
-            - e["kinetic"].as_f64().unwrap())
-        .abs()
-            < 1e-9
+}
+
+/// The energies against other parts of the same output, at a state with every rate nonzero:
+/// the kinetic energy is ½ q̇ᵀ M q̇ with the printed mass matrix (eq. 1's, computed apart from
+/// the energy), the potential is the walker's weight (Table 1's 46.888 kg) times the printed
+/// centre of mass's height, and the total is their sum.
+#[test]
+fn model_energy_agrees_with_the_mass_matrix_and_the_centre_of_mass() {
+    let qd = [0.3, -0.2, 1.1, -0.7, 0.4, 2.0, -1.5];
+    let state = format!(
+        r#"{{"q":[0.1,0.02,-0.364,0.792,-0.428,0.997,-0.540],"qd":{}}}"#,
+        serde_json::to_string(&qd).unwrap()
     );
+    let (code, out, err) = biped(&["model", "--state", &state]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let num = |x: &serde_json::Value| x.as_f64().unwrap();
+    let m: Vec<Vec<f64>> = v["M"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_array().unwrap().iter().map(num).collect())
+        .collect();
+    let quad: f64 = (0..7)
+        .map(|i| (0..7).map(|j| qd[i] * m[i][j] * qd[j]).sum::<f64>())
+        .sum();
+    let e = &v["energy"];
+    let (kinetic, potential) = (num(&e["kinetic"]), num(&e["potential"]));
+    assert!(kinetic > 1.0, "{kinetic}");
+    assert!(
+        (kinetic - 0.5 * quad).abs() < 1e-9 * kinetic,
+        "{kinetic} vs {}",
+        0.5 * quad
+    );
+    let weight = 46.888 * 9.81;
+    let com_y = num(&v["com"][1]);
+    assert!(
+        (potential - weight * com_y).abs() < 1e-9 * potential,
+        "{potential} vs {}",
+        weight * com_y
+    );
+    assert!((num(&v["gravity"][1]) - weight).abs() < 1e-9 * weight);
+    assert!((num(&e["total"]) - kinetic - potential).abs() < 1e-9 * (kinetic + potential));
 }
 
 #[test]
