@@ -10,6 +10,9 @@
 use super::footholds::Footholds;
 use super::height::HeightGains;
 use super::swing;
+// The slope frame's two maps live with the swing path that is written in it (so swing.rs needs
+// nothing from here); they are part of this extension's interface.
+pub use super::swing::{from_slope_frame, to_slope_frame};
 use serde::{Deserialize, Serialize};
 
 /// The extensions' settings. Every default is the paper's behaviour.
@@ -199,25 +202,6 @@ pub fn slope_estimate(ext: &ExtensionGains, footholds: &Footholds) -> f64 {
     footholds
         .line(ext.slope_footholds)
         .map_or(0.0, |(s, _, _)| s)
-}
-
-/// A hip-relative point (and its slope d/dx_hip) from world-aligned axes into the slope frame:
-/// `y' = y − tan β̂ · x` (0 slope: unchanged, bit for bit).
-pub fn to_slope_frame(tan_beta: f64, p: [f64; 2]) -> [f64; 2] {
-    if tan_beta == 0.0 {
-        p
-    } else {
-        [p[0], p[1] - tan_beta * p[0]]
-    }
-}
-
-/// The inverse of [`to_slope_frame`]: `y = y' + tan β̂ · x`.
-pub fn from_slope_frame(tan_beta: f64, p: [f64; 2]) -> [f64; 2] {
-    if tan_beta == 0.0 {
-        p
-    } else {
-        [p[0], p[1] + tan_beta * p[0]]
-    }
 }
 
 /// Landing approach (replaces the post-MSM branch of eqs. 14–15 when ρ > 0). Eq. (15) aims the

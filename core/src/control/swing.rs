@@ -32,12 +32,6 @@ pub fn nominal_angle(x_n: f64, y_des: f64) -> f64 {
     libm::atan(x_n / y_des)
 }
 
-/// Paper eqs. (4)–(5) together: `(X_n, α_n)` with `X_n = 0.5 μ y_hip^des`.
-pub fn nominal_touchdown(mu: f64, y_des: f64) -> (f64, f64) {
-    let x_n = paper_step_length(mu, y_des);
-    (x_n, nominal_angle(x_n, y_des))
-}
-
 /// Paper eq. (6): `ᾱ` clipped to `[α_min, α_max] = [atan(c_0 X_n / y), atan(c_1 X_n / y)]`, with
 /// the paper's `[c_0, c_1]` = [`ALPHA_CLIP`] = [0.5, 1.5]. Returns `(α, saturated)`.
 pub fn clip_touchdown(x_n: f64, y_des: f64, a_bar: f64, clip: [f64; 2]) -> (f64, bool) {
@@ -154,10 +148,7 @@ impl SwingPlan {
     pub fn eval(&self, x_hip: f64) -> ([f64; 2], [f64; 2]) {
         let (p, s) = self.eval_in_frame(x_hip);
         let t = self.tan_slope;
-        (
-            super::extensions::from_slope_frame(t, p),
-            super::extensions::from_slope_frame(t, s),
-        )
+        (from_slope_frame(t, p), from_slope_frame(t, s))
     }
 
     /// [`SwingPlan::eval`] in the plan's own (possibly sheared) frame.
@@ -207,6 +198,26 @@ impl SwingPlan {
         self.has_fin = false;
         self.post_x = Cubic::hermite(xa, v[0], s[0], x_n, x_c, back);
         self.post_y = Cubic::hermite(xa, v[1], s[1], x_n, y_land, 0.0);
+    }
+}
+
+/// A hip-relative point (and its slope d/dx_hip) from world-aligned axes into the slope frame of
+/// the slope-frame extension ([`super::extensions::slope_estimate`]):
+/// `y' = y − tan β̂ · x` (0 slope: unchanged, bit for bit).
+pub fn to_slope_frame(tan_beta: f64, p: [f64; 2]) -> [f64; 2] {
+    if tan_beta == 0.0 {
+        p
+    } else {
+        [p[0], p[1] - tan_beta * p[0]]
+    }
+}
+
+/// The inverse of [`to_slope_frame`]: `y = y' + tan β̂ · x`.
+pub fn from_slope_frame(tan_beta: f64, p: [f64; 2]) -> [f64; 2] {
+    if tan_beta == 0.0 {
+        p
+    } else {
+        [p[0], p[1] + tan_beta * p[0]]
     }
 }
 
@@ -381,7 +392,8 @@ mod tests {
 
     #[test]
     fn touchdown_angle_clips() {
-        let (x_n, a_n) = nominal_touchdown(0.4, 0.8);
+        let x_n = paper_step_length(0.4, 0.8);
+        let a_n = nominal_angle(x_n, 0.8);
         assert!((x_n - 0.16).abs() < 1e-15);
         assert!((a_n - (0.2f64).atan()).abs() < 1e-15);
         let (a, sat) = touchdown_angle(x_n, 0.8, 1.5, 0.7, 0.7);
