@@ -193,6 +193,32 @@ pub struct Divergence {
     pub reason: String,
 }
 
+/// What [`Sim::step`] found wrong with the state it reached (the text of [`Divergence::reason`]).
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+enum Breakdown {
+    /// A coordinate (or its rate) that is not finite or beyond [`MAX_POSITION`] ([`MAX_RATE`]).
+    #[error("{}{coordinate} became {value} (numerical divergence)", if *rate { "rate of " } else { "" })]
+    Diverged {
+        /// Its name in `q`'s order.
+        coordinate: &'static str,
+        /// Whether it is the rate.
+        rate: bool,
+        /// What it became.
+        value: f64,
+    },
+    /// A tangential ground deformation that is not finite.
+    #[error("ground deformation became non-finite (numerical divergence)")]
+    Deformation,
+    /// A foot deeper in the ground than [`MAX_DEPTH`].
+    #[error("{foot} foot {depth:.3} m inside the ground: the contact model no longer applies")]
+    TooDeep {
+        /// "support" or "swing".
+        foot: &'static str,
+        /// How deep, m.
+        depth: f64,
+    },
+}
+
 /// Speeds and positions beyond these are no longer a walker but a numerical blow-up.
 const MAX_RATE: f64 = 1.0e3;
 const MAX_POSITION: f64 = 1.0e6;
@@ -339,7 +365,7 @@ impl Sim {
                 self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
                 Err(Divergence {
                     time: s.time + dt,
-                    reason,
+                    reason: reason.to_string(),
                 })
             }
         }
@@ -405,19 +431,19 @@ impl Sim {
     }
 
     /// Stage 3 of the pipeline (see the module docs).
-    fn post_step(&mut self) -> Result<StepEvent, String> {
+    fn post_step(&mut self) -> Result<StepEvent, Breakdown> {
         check_finite(&self.state)?;
         self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
         self.adopt_faces();
-        for (name, c) in [
+        for (foot, c) in [
             ("support", &self.data.contact_st),
             ("swing", &self.data.contact_sw),
         ] {
             if c.depth > MAX_DEPTH {
-                return Err(format!(
-                    "{name} foot {:.3} m inside the ground: the contact model no longer applies",
-                    c.depth
-                ));
+                return Err(Breakdown::TooDeep {
+                    foot,
+                    depth: c.depth,
+                });
             }
         }
         if !self.data.contact_sw.in_contact {
@@ -515,24 +541,23 @@ impl Y {
     }
 }
 
-fn check_finite(s: &State) -> Result<(), String> {
+fn check_finite(s: &State) -> Result<(), Breakdown> {
     const NAMES: [&str; NQ] = ["x_c", "y_c", "θst0", "θst1", "θst2", "θsw2", "θsw1"];
     for i in 0..NQ {
+        let diverged = |rate, value| Breakdown::Diverged {
+            coordinate: NAMES[i],
+            rate,
+            value,
+        };
         if !s.q[i].is_finite() || s.q[i].abs() > MAX_POSITION {
-            return Err(format!(
-                "{} became {} (numerical divergence)",
-                NAMES[i], s.q[i]
-            ));
+            return Err(diverged(false, s.q[i]));
         }
         if !s.qd[i].is_finite() || s.qd[i].abs() > MAX_RATE {
-            return Err(format!(
-                "rate of {} became {} (numerical divergence)",
-                NAMES[i], s.qd[i]
-            ));
+            return Err(diverged(true, s.qd[i]));
         }
     }
     if !s.contact_st.u.is_finite() || !s.contact_sw.u.is_finite() {
-        return Err("ground deformation became non-finite (numerical divergence)".into());
+        return Err(Breakdown::Deformation);
     }
     Ok(())
 }
@@ -625,5 +650,35 @@ mod tests {
         assert!(err.reason.contains("divergence"), "{}", err.reason);
         assert_eq!(s.state, before);
         assert!((err.time - 1e-4).abs() < 1e-15);
+    }
+
+    /// The reasons read as they always have (a sweep sorts falls by their text).
+    #[test]
+    fn breakdown_messages() {
+        let d = |coordinate, rate, value| Breakdown::Diverged {
+            coordinate,
+            rate,
+            value,
+        };
+        assert_eq!(
+            d("x_c", false, f64::NAN).to_string(),
+            "x_c became NaN (numerical divergence)"
+        );
+        assert_eq!(
+            d("θsw1", true, -1e4).to_string(),
+            "rate of θsw1 became -10000 (numerical divergence)"
+        );
+        let deep = Breakdown::TooDeep {
+            foot: "swing",
+            depth: 0.31251,
+        };
+        assert_eq!(
+            deep.to_string(),
+            "swing foot 0.313 m inside the ground: the contact model no longer applies"
+        );
+        assert_eq!(
+            Breakdown::Deformation.to_string(),
+            "ground deformation became non-finite (numerical divergence)"
+        );
     }
 }
