@@ -116,8 +116,9 @@ pub fn gravity(model: &Model, q: &[f64; NQ]) -> [f64; NQ] {
 }
 
 /// Generalized force of the joint torques and both foot forces, in absolute coordinates:
-/// `Bᵀτ + J_stᵀ F_st + J_swᵀ F_sw` before the change to the paper's coordinates.
-#[inline]
+/// `Bᵀτ + J_stᵀ F_st + J_swᵀ F_sw` before the change to the paper's coordinates (the tests'
+/// reference; the solver adds these terms in place).
+#[cfg(test)]
 fn applied_absolute(
     model: &Model,
     pose: &Pose,
@@ -140,8 +141,10 @@ fn applied_absolute(
     qf
 }
 
-/// Generalized force `Bᵀτ + J_stᵀ F_st + J_swᵀ F_sw` in the paper's coordinates.
-pub fn applied_force(
+/// Generalized force `Bᵀτ + J_stᵀ F_st + J_swᵀ F_sw` in the paper's coordinates (the tests'
+/// right-hand side of eq. 1; the solver works in absolute coordinates).
+#[cfg(test)]
+fn applied_force(
     model: &Model,
     q: &[f64; NQ],
     tau: &RoleTorques,
@@ -216,8 +219,9 @@ pub fn external_force(model: &Model, pose: &Pose, f: [f64; 2]) -> [f64; NQ] {
     g
 }
 
-/// Generalized force `J_torᵀ f` of [`external_force`] in the paper's coordinates.
-pub fn external_force_paper(model: &Model, q: &[f64; NQ], f: [f64; 2]) -> [f64; NQ] {
+/// Generalized force `J_torᵀ f` of [`external_force`] in the paper's coordinates (for the tests).
+#[cfg(test)]
+fn external_force_paper(model: &Model, q: &[f64; NQ], f: [f64; 2]) -> [f64; NQ] {
     let pose = Pose::new(q);
     to_paper_coordinates(&external_force(model, &pose, f))
 }

@@ -202,11 +202,6 @@ impl Schedule {
         self.items.partition_point(|s| s.start < k)
     }
 
-    /// The sample event `i` (in applying order) applies at.
-    pub fn start_of(&self, i: usize) -> Option<u64> {
-        self.items.get(i).map(|s| s.start)
-    }
-
     /// Applies what is due before `w` takes its next sample `k`: every event at `k` is added to
     /// the trace hash and each parameter change is handed to `set` (in order); then the sum of
     /// the pushes acting on sample `k` becomes the walker's external force (none when no push
@@ -357,7 +352,16 @@ mod tests {
         assert_eq!(s.cursor(1000), 0);
         assert_eq!(s.cursor(1001), 2);
         s.insert(set(1.0, 4.0));
-        assert_eq!(s.start_of(2), Some(1000));
+        // After the two already at sample 1000, before the one at 2000.
+        let vals: Vec<f64> = s
+            .events()
+            .map(|e| match e.action {
+                Action::Set { value, .. } => value,
+                Action::Push(_) => f64::NAN,
+            })
+            .collect();
+        assert_eq!(vals, [2.0, 3.0, 4.0, 1.0]);
+        assert_eq!(s.cursor(1001), 3);
         s.truncate_after(1000);
         assert_eq!(s.events().count(), 3);
     }

@@ -334,18 +334,6 @@ impl Pose {
         v
     }
 
-    /// The velocity-product part of a point's acceleration, `J̇ q̇ = −Σ_k c_k u(φ_k) φ̇_k²`.
-    #[inline]
-    pub fn point_bias_acceleration(&self, c: &PointCoef, phid: &[f64; NL]) -> [f64; 2] {
-        let mut a = [0.0; 2];
-        for k in 0..NL {
-            let w2 = phid[k] * phid[k];
-            a[0] += c.0[k] * self.sin[k] * w2;
-            a[1] -= c.0[k] * self.cos[k] * w2;
-        }
-        a
-    }
-
     /// Jacobian of a point with respect to the generalized coordinates `q` (2×7, row-major).
     pub fn point_jacobian(&self, c: &PointCoef) -> [[f64; NQ]; 2] {
         // ∂p/∂φ_k = c_k w(φ_k); φ_k depends on q[2..=k+2] with coefficient 1, so column j of the
