@@ -7,22 +7,13 @@
 //! `KEY=V` for a searched key sets its starting value, for any other key fixes it. Prints the
 //! best point as `--set` arguments whenever it improves. The full grids are then checked with
 //! `--example reach` (the search set is a small part of them).
-use biped_core::preset::{builtin, param};
+mod search_space;
+
+use biped_core::preset::builtin;
 use biped_core::run;
 use biped_core::scenarios::{live_changes, reach, Scenario, REACH_MSM_TOLERANCE};
 use rayon::prelude::*;
-
-/// A searched parameter and its range (log-spread when `log`).
-struct Dim {
-    key: &'static str,
-    lo: f64,
-    hi: f64,
-    log: bool,
-}
-
-const fn dim(key: &'static str, lo: f64, hi: f64, log: bool) -> Dim {
-    Dim { key, lo, hi, log }
-}
+use search_space::{dim, from_units, show, unit_start, Dim, Rng};
 
 const DIMS: &[Dim] = &[
     dim("kv", 0.05, 1.5, true),
@@ -163,46 +154,6 @@ fn evaluate(x: &[f64], fixed: &[String], cases: &[Scenario]) -> (f64, usize) {
     (all.iter().sum(), reached)
 }
 
-/// xorshift64: a fixed seed gives the same search.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn gauss(&mut self) -> f64 {
-        let (a, b) = (self.next().max(1e-12), self.next());
-        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-    }
-}
-
-fn to_unit(d: &Dim, v: f64) -> f64 {
-    if d.log {
-        (v.ln() - d.lo.ln()) / (d.hi.ln() - d.lo.ln())
-    } else {
-        (v - d.lo) / (d.hi - d.lo)
-    }
-}
-
-fn from_unit(d: &Dim, u: f64) -> f64 {
-    let u = u.clamp(0.0, 1.0);
-    if d.log {
-        (d.lo.ln() + u * (d.hi.ln() - d.lo.ln())).exp()
-    } else {
-        d.lo + u * (d.hi - d.lo)
-    }
-}
-
-fn show(x: &[f64]) -> String {
-    DIMS.iter()
-        .zip(x)
-        .map(|(d, v)| format!("{}={:.4}", d.key, v))
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
 fn main() {
     let (mut gens, mut seed) = (60, 11u64);
     let mut fixed = Vec::new();
@@ -218,30 +169,16 @@ fn main() {
     }
     let cases = search_set();
     let base = builtin("paper").unwrap();
-    let mut mean: Vec<f64> = DIMS
-        .iter()
-        .map(|d| {
-            let v = start
-                .iter()
-                .find(|(k, _)| k == d.key)
-                .map(|(_, v)| *v)
-                .unwrap_or_else(|| base.get(param(d.key).unwrap()));
-            to_unit(d, v)
-        })
-        .collect();
-    let x0: Vec<f64> = DIMS
-        .iter()
-        .zip(&mean)
-        .map(|(d, u)| from_unit(d, *u))
-        .collect();
+    let mut mean = unit_start(DIMS, &start, &base);
+    let x0 = from_units(DIMS, &mean);
     let (mut best_c, n0) = evaluate(&x0, &fixed, &cases);
     let total = cases.len() + 3;
     println!(
         "start cost {best_c:.1}, {n0}/{total} reached\n  {}",
-        show(&x0)
+        show(DIMS, &x0)
     );
     let mut best = x0;
-    let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let mut rng = Rng::seeded(seed);
     let (lambda, parents) = (8, 3);
     let mut sigma = 0.1;
     for g in 0..gens {
@@ -251,7 +188,7 @@ fn main() {
                     .iter()
                     .map(|m| (m + sigma * rng.gauss()).clamp(0.0, 1.0))
                     .collect();
-                let x: Vec<f64> = DIMS.iter().zip(&u).map(|(d, u)| from_unit(d, *u)).collect();
+                let x = from_units(DIMS, &u);
                 let (c, n) = evaluate(&x, &fixed, &cases);
                 (c, n, u)
             })
@@ -260,15 +197,11 @@ fn main() {
         let improved = pop[0].0 < best_c;
         if improved {
             best_c = pop[0].0;
-            best = DIMS
-                .iter()
-                .zip(&pop[0].2)
-                .map(|(d, u)| from_unit(d, *u))
-                .collect();
+            best = from_units(DIMS, &pop[0].2);
             println!(
                 "gen {g}: cost {best_c:.1}, {}/{total} reached\n  {}",
                 pop[0].1,
-                show(&best)
+                show(DIMS, &best)
             );
         }
         for (i, m) in mean.iter_mut().enumerate() {
@@ -276,5 +209,5 @@ fn main() {
         }
         sigma = (sigma * if improved { 1.05 } else { 0.97 }).clamp(0.02, 0.3);
     }
-    println!("best cost {best_c:.1}\n  {}", show(&best));
+    println!("best cost {best_c:.1}\n  {}", show(DIMS, &best));
 }

@@ -1,8 +1,11 @@
 //! Evolution-strategy search over the controller's free parameters on a scenario set.
 //! `tune [gens=N] [seed=S] [fix KEY=V …]` — prints the best parameter set as --set arguments.
+mod search_space;
+
 use biped_core::preset::{builtin, Preset};
 use biped_core::run;
 use rayon::prelude::*;
+use search_space::{dim, from_units, show, unit_start, Dim, Rng};
 
 thread_local! {
     static W_FY: std::cell::RefCell<f64> = const { std::cell::RefCell::new(4.0) };
@@ -10,115 +13,24 @@ thread_local! {
 }
 static WEIGHTS: std::sync::OnceLock<(f64, f64)> = std::sync::OnceLock::new();
 
-struct Dim {
-    key: &'static str,
-    lo: f64,
-    hi: f64,
-    log: bool,
-}
 const DIMS: &[Dim] = &[
-    Dim {
-        key: "mu",
-        lo: 0.35,
-        hi: 0.6,
-        log: false,
-    },
-    Dim {
-        key: "ydes",
-        lo: 0.72,
-        hi: 0.86,
-        log: false,
-    },
-    Dim {
-        key: "kv",
-        lo: 0.3,
-        hi: 5.0,
-        log: true,
-    },
-    Dim {
-        key: "h1",
-        lo: 0.03,
-        hi: 0.25,
-        log: false,
-    },
-    Dim {
-        key: "h2",
-        lo: 0.003,
-        hi: 0.05,
-        log: false,
-    },
-    Dim {
-        key: "premin",
-        lo: 0.1,
-        hi: 1.0,
-        log: false,
-    },
-    Dim {
-        key: "skph",
-        lo: 150.0,
-        hi: 3000.0,
-        log: true,
-    },
-    Dim {
-        key: "skdh",
-        lo: 5.0,
-        hi: 200.0,
-        log: true,
-    },
-    Dim {
-        key: "skpk",
-        lo: 50.0,
-        hi: 2000.0,
-        log: true,
-    },
-    Dim {
-        key: "skdk",
-        lo: 2.0,
-        hi: 100.0,
-        log: true,
-    },
-    Dim {
-        key: "ktor",
-        lo: 5.0,
-        hi: 150.0,
-        log: true,
-    },
-    Dim {
-        key: "g2",
-        lo: 20.0,
-        hi: 150.0,
-        log: true,
-    },
-    Dim {
-        key: "tlayer",
-        lo: 0.02,
-        hi: 3.0,
-        log: true,
-    },
-    Dim {
-        key: "kp",
-        lo: 500.0,
-        hi: 20000.0,
-        log: true,
-    },
-    Dim {
-        key: "kd",
-        lo: 30.0,
-        hi: 3000.0,
-        log: true,
-    },
-    Dim {
-        key: "g1",
-        lo: 2.0,
-        hi: 80.0,
-        log: true,
-    },
-    Dim {
-        key: "flayer",
-        lo: 5.0,
-        hi: 1000.0,
-        log: true,
-    },
+    dim("mu", 0.35, 0.6, false),
+    dim("ydes", 0.72, 0.86, false),
+    dim("kv", 0.3, 5.0, true),
+    dim("h1", 0.03, 0.25, false),
+    dim("h2", 0.003, 0.05, false),
+    dim("premin", 0.1, 1.0, false),
+    dim("skph", 150.0, 3000.0, true),
+    dim("skdh", 5.0, 200.0, true),
+    dim("skpk", 50.0, 2000.0, true),
+    dim("skdk", 2.0, 100.0, true),
+    dim("ktor", 5.0, 150.0, true),
+    dim("g2", 20.0, 150.0, true),
+    dim("tlayer", 0.02, 3.0, true),
+    dim("kp", 500.0, 20000.0, true),
+    dim("kd", 30.0, 3000.0, true),
+    dim("g1", 2.0, 80.0, true),
+    dim("flayer", 5.0, 1000.0, true),
 ];
 
 fn cost_of(p: &Preset, name: &str, t: f64) -> f64 {
@@ -175,36 +87,6 @@ fn evaluate(x: &[f64], fixed: &[String], t: f64) -> (f64, Vec<f64>) {
     (costs.iter().sum(), costs)
 }
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn gauss(&mut self) -> f64 {
-        let (a, b) = (self.next().max(1e-12), self.next());
-        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-    }
-}
-
-fn to_unit(d: &Dim, v: f64) -> f64 {
-    if d.log {
-        (v.ln() - d.lo.ln()) / (d.hi.ln() - d.lo.ln())
-    } else {
-        (v - d.lo) / (d.hi - d.lo)
-    }
-}
-fn from_unit(d: &Dim, u: f64) -> f64 {
-    let u = u.clamp(0.0, 1.0);
-    if d.log {
-        (d.lo.ln() + u * (d.hi.ln() - d.lo.ln())).exp()
-    } else {
-        d.lo + u * (d.hi - d.lo)
-    }
-}
-
 fn main() {
     let mut gens = 100;
     let mut seed = 7u64;
@@ -230,26 +112,12 @@ fn main() {
         }
     }
     let base = builtin("paper").unwrap();
-    let mut mean: Vec<f64> = DIMS
-        .iter()
-        .map(|d| {
-            let v = start
-                .iter()
-                .find(|(k, _)| k == d.key)
-                .map(|(_, v)| *v)
-                .unwrap_or_else(|| base.get(biped_core::preset::param(d.key).unwrap()));
-            to_unit(d, v)
-        })
-        .collect();
-    let mut rng = Rng(seed.wrapping_mul(0x9E3779B97F4A7C15) | 1);
+    let mut mean = unit_start(DIMS, &start, &base);
+    let mut rng = Rng::seeded(seed);
     let mut sigma = 0.12;
     let lambda = 10;
     let mu = 3;
-    let x0: Vec<f64> = DIMS
-        .iter()
-        .zip(&mean)
-        .map(|(d, u)| from_unit(d, *u))
-        .collect();
+    let x0 = from_units(DIMS, &mean);
     let (mut best_c, mut best_parts) = evaluate(&x0, &fixed, t);
     let mut best = x0.clone();
     println!(
@@ -266,7 +134,7 @@ fn main() {
                 .iter()
                 .map(|m| (m + sigma * rng.gauss()).clamp(0.0, 1.0))
                 .collect();
-            let x: Vec<f64> = DIMS.iter().zip(&u).map(|(d, u)| from_unit(d, *u)).collect();
+            let x = from_units(DIMS, &u);
             let (c, parts) = evaluate(&x, &fixed, t);
             pop.push((c, u, parts));
         }
@@ -275,11 +143,7 @@ fn main() {
         if improved {
             best_c = pop[0].0;
             best_parts = pop[0].2.clone();
-            best = DIMS
-                .iter()
-                .zip(&pop[0].1)
-                .map(|(d, u)| from_unit(d, *u))
-                .collect();
+            best = from_units(DIMS, &pop[0].1);
         }
         for i in 0..mean.len() {
             mean[i] = pop[..mu].iter().map(|p| p.1[i]).sum::<f64>() / mu as f64;
@@ -294,14 +158,7 @@ fn main() {
                     .map(|c| format!("{c:.1}"))
                     .collect::<Vec<_>>()
             );
-            println!(
-                "  {}",
-                DIMS.iter()
-                    .zip(&best)
-                    .map(|(d, v)| format!("{}={:.4}", d.key, v))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            );
+            println!("  {}", show(DIMS, &best));
         }
     }
 }
