@@ -131,22 +131,7 @@ fn draw_return_map(path: &Path, r: &StabilityReport) -> DrawResult {
         .windows(2)
         .map(|w| (w[0], w[1]))
         .collect();
-    let mut vals: Vec<f64> = walk.iter().flat_map(|p| [p.0, p.1]).collect();
-    vals.extend(r.return_map.iter().flat_map(|p| [p[0], p[1]]));
-    if let Some(f) = &r.fixed_point {
-        vals.push(f.msm_speed_mps);
-    }
-    let (mut lo, mut hi) = vals
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    if !lo.is_finite() {
-        (lo, hi) = (0.0, 1.0);
-    }
-    let pad = 0.05 * (hi - lo).max(0.01);
-    let (lo, hi) = (lo - pad, hi + pad);
+    let (lo, hi, pad) = speed_range(r, &walk);
     let title = if r.periodic {
         "Return map at the MSM: hip speed of step n → n+1"
     } else {
@@ -187,6 +172,45 @@ fn draw_return_map(path: &Path, r: &StabilityReport) -> DrawResult {
     }))?
     .label("the walk from the initial state (light: early steps)")
     .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+    gait_marks(&mut c, r, (lo, hi, pad))?;
+    c.configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, 15))
+        .draw()?;
+    root.draw_text(
+        &short(&r.preset),
+        &(FONT, 14).into_font().color(&BLACK),
+        (20, 836),
+    )?;
+    root.present()?;
+    Ok(())
+}
+
+/// The speeds the return map shows, padded: `(lo, hi, pad)`, m/s.
+fn speed_range(r: &StabilityReport, walk: &[(f64, f64)]) -> (f64, f64, f64) {
+    let mut vals: Vec<f64> = walk.iter().flat_map(|p| [p.0, p.1]).collect();
+    vals.extend(r.return_map.iter().flat_map(|p| [p[0], p[1]]));
+    if let Some(f) = &r.fixed_point {
+        vals.push(f.msm_speed_mps);
+    }
+    let (mut lo, mut hi) = vals
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if !lo.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).max(0.01);
+    (lo - pad, hi + pad, pad)
+}
+
+/// The return map's marks of the gait: the basin along the MSM speed, the fixed point and the
+/// 2-step cycle, where the report has them.
+fn gait_marks(c: &mut Chart, r: &StabilityReport, (lo, hi, pad): (f64, f64, f64)) -> DrawResult {
     if let Some([a, b]) = r.basin_msm_speed_mps {
         c.draw_series(std::iter::once(PathElement::new(
             vec![(a.max(lo), lo + 0.3 * pad), (b.min(hi), lo + 0.3 * pad)],
@@ -216,18 +240,6 @@ fn draw_return_map(path: &Path, r: &StabilityReport) -> DrawResult {
         .label(format!("2-step cycle {a:.3} ↔ {b:.3} m/s"))
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, RGBColor(148, 103, 189).filled()));
     }
-    c.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FONT, 15))
-        .draw()?;
-    root.draw_text(
-        &short(&r.preset),
-        &(FONT, 14).into_font().color(&BLACK),
-        (20, 836),
-    )?;
-    root.present()?;
     Ok(())
 }
 
@@ -334,12 +346,35 @@ fn diverging(t: f64) -> RGBColor {
     }
 }
 
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<Ranged, Ranged>>;
+type Ranged = plotters::coord::types::RangedCoordf64;
+
+/// The ground study's grid: its cells (K_n-major) with the values along each axis.
+struct GroundGrid<'a> {
+    summary: &'a GroundSummary,
+    cells: &'a [GroundCell],
+    ks: Vec<f64>,
+    ds: Vec<f64>,
+}
+
+/// The two maps of the ground figure.
+#[derive(Clone, Copy, PartialEq)]
+enum GroundPanel {
+    Force,
+    Restitution,
+}
+
 fn draw_ground(path: &Path, s: &GroundSummary, cells: &[GroundCell]) -> DrawResult {
     let root = BitMapBackend::new(path, (1700, 860)).into_drawing_area();
     root.fill(&WHITE)?;
     let (nk, nd) = (s.grid.kn.2 as usize, s.grid.dn.2 as usize);
-    let ks: Vec<f64> = (0..nk).map(|i| cells[i * nd].kn).collect();
-    let ds: Vec<f64> = (0..nd).map(|j| cells[j].dn).collect();
+    let grid = GroundGrid {
+        summary: s,
+        cells,
+        ks: (0..nk).map(|i| cells[i * nd].kn).collect(),
+        ds: (0..nd).map(|j| cells[j].dn).collect(),
+    };
     root.draw_text(
         &format!(
             "The ground behind section 4's \"< 2000 N\" — {} grounds (K_t = K_n, D_t = D_n), 20-s walks of {}",
@@ -358,118 +393,143 @@ fn draw_ground(path: &Path, s: &GroundSummary, cells: &[GroundCell]) -> DrawResu
         (20, 836),
     )?;
     let (left, right) = root.margin(36, 30, 0, 0).split_horizontally(850);
-    let panels: [(&DrawingArea<_, _>, &str); 2] = [
-        (&left, "peak vertical force (kN); thick outline: the whole section-4 table met"),
-        (
-            &right,
-            "landing restitution; thick outline: sensible (≤ 5 mm static penetration, restitution ≤ 0.5)",
-        ),
-    ];
-    let fmt = |v: f64| {
-        let e = v.log10().floor();
-        let m = v / 10f64.powf(e);
-        if (m - 1.0).abs() < 1e-6 {
-            format!("1e{e}")
-        } else {
-            format!("{m:.1}e{e}")
+    ground_panel(&left, GroundPanel::Force, &grid)?;
+    ground_panel(&right, GroundPanel::Restitution, &grid)?;
+    root.present()?;
+    Ok(())
+}
+
+/// A grid value as `1e6` or `2.5e6`.
+fn exponent_label(v: f64) -> String {
+    let e = v.log10().floor();
+    let m = v / 10f64.powf(e);
+    if (m - 1.0).abs() < 1e-6 {
+        format!("1e{e}")
+    } else {
+        format!("{m:.1}e{e}")
+    }
+}
+
+/// One map over K_n × D_n with its cells and marks.
+fn ground_panel(area: &Area, panel: GroundPanel, g: &GroundGrid) -> DrawResult {
+    let caption = match panel {
+        GroundPanel::Force => {
+            "peak vertical force (kN); thick outline: the whole section-4 table met"
+        }
+        GroundPanel::Restitution => {
+            "landing restitution; thick outline: sensible (≤ 5 mm static penetration, restitution ≤ 0.5)"
         }
     };
-    for (k, (area, caption)) in panels.iter().enumerate() {
-        let mut c = ChartBuilder::on(*area)
-            .caption(*caption, (FONT, 15))
-            .margin(10)
-            .x_label_area_size(78)
-            .y_label_area_size(86)
-            .build_cartesian_2d(-0.5..(nk as f64 - 0.5), -0.5..(nd as f64 - 0.5))?;
-        c.configure_mesh()
-            .disable_mesh()
-            .x_labels(nk)
-            .y_labels(nd)
-            .x_label_formatter(&|x| {
-                ks.get(x.round() as usize)
-                    .map_or(String::new(), |k| fmt(*k))
-            })
-            .y_label_formatter(&|y| {
-                ds.get(y.round() as usize)
-                    .map_or(String::new(), |d| fmt(*d))
-            })
-            .x_desc("K_n (N/m^1.5); below: static penetration (mm)")
-            .y_desc("D_n (N·s/m^1.5)")
-            .label_style((FONT, 12))
-            .axis_desc_style((FONT, 16))
-            .draw()?;
-        for (idx, cell) in cells.iter().enumerate() {
-            let (i, j) = ((idx / nd) as f64, (idx % nd) as f64);
-            let rect = [(i - 0.5, j - 0.5), (i + 0.5, j + 0.5)];
-            let sm = cell.summary.as_ref();
-            let fell = sm.is_none_or(|s| s.fell);
-            let (fill, text) = if k == 0 {
-                match sm {
-                    Some(s) if !s.fell => (
-                        diverging(0.5 + 0.5 * ((s.fy_max_n / FY_BOUND).log2() / 2.0)),
-                        format!("{:.1}", s.fy_max_n / 1e3),
-                    ),
-                    _ => (RGBColor(190, 190, 190), "fell".to_string()),
-                }
-            } else {
-                let e = cell.impact.restitution;
-                (diverging(e), format!("{e:.2}"))
-            };
-            c.draw_series(std::iter::once(Rectangle::new(rect, fill.filled())))?;
-            let outline = if k == 0 {
-                cell.table.as_ref().is_some_and(|t| t.all)
-            } else {
-                cell.sensible
-            };
-            if outline {
-                c.draw_series(std::iter::once(Rectangle::new(
-                    [(i - 0.46, j - 0.46), (i + 0.46, j + 0.46)],
-                    BLACK.stroke_width(3),
-                )))?;
-            }
-            let colour = if k == 0 && fell { GREY } else { BLACK };
-            c.draw_series(std::iter::once(Text::new(
-                text,
-                (i - 0.3, j + 0.15),
-                (FONT, 12).into_font().color(&colour),
-            )))?;
+    let (nk, nd) = (g.ks.len(), g.ds.len());
+    let mut c = ChartBuilder::on(area)
+        .caption(caption, (FONT, 15))
+        .margin(10)
+        .x_label_area_size(78)
+        .y_label_area_size(86)
+        .build_cartesian_2d(-0.5..(nk as f64 - 0.5), -0.5..(nd as f64 - 0.5))?;
+    c.configure_mesh()
+        .disable_mesh()
+        .x_labels(nk)
+        .y_labels(nd)
+        .x_label_formatter(&|x| {
+            g.ks.get(x.round() as usize)
+                .map_or(String::new(), |k| exponent_label(*k))
+        })
+        .y_label_formatter(&|y| {
+            g.ds.get(y.round() as usize)
+                .map_or(String::new(), |d| exponent_label(*d))
+        })
+        .x_desc("K_n (N/m^1.5); below: static penetration (mm)")
+        .y_desc("D_n (N·s/m^1.5)")
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 16))
+        .draw()?;
+    for (idx, cell) in g.cells.iter().enumerate() {
+        let at = ((idx / nd) as f64, (idx % nd) as f64);
+        ground_cell(&mut c, panel, at, cell)?;
+    }
+    ground_marks(area, &mut c, g)
+}
+
+/// One cell of a ground map at grid position `(i, j)`: its colour, outline and number.
+fn ground_cell(
+    c: &mut Chart,
+    panel: GroundPanel,
+    (i, j): (f64, f64),
+    cell: &GroundCell,
+) -> DrawResult {
+    let force = panel == GroundPanel::Force;
+    let rect = [(i - 0.5, j - 0.5), (i + 0.5, j + 0.5)];
+    let sm = cell.summary.as_ref();
+    let fell = sm.is_none_or(|s| s.fell);
+    let (fill, text) = if force {
+        match sm {
+            Some(s) if !s.fell => (
+                diverging(0.5 + 0.5 * ((s.fy_max_n / FY_BOUND).log2() / 2.0)),
+                format!("{:.1}", s.fy_max_n / 1e3),
+            ),
+            _ => (RGBColor(190, 190, 190), "fell".to_string()),
         }
-        // Each column's static penetration under its K_n label.
-        for i in 0..nk {
-            let (px, py) = c.backend_coord(&(i as f64, -0.5));
-            area.draw_text(
-                &format!("{:.1}", cells[i * nd].penetration_mm),
-                &(FONT, 12).into_font().color(&RGBColor(44, 120, 44)),
-                (
-                    px - 10 - area.get_base_pixel().0,
-                    py + 22 - area.get_base_pixel().1,
-                ),
-            )?;
-        }
-        // Today's ground of the base.
-        let pos = |v: f64, (lo, hi, n): (f64, f64, u64)| {
-            (v / lo).ln() / (hi / lo).ln() * (n as f64 - 1.0)
-        };
-        let (bx, by) = (pos(s.base_kn, s.grid.kn), pos(s.base_dn, s.grid.dn));
-        if (-0.5..nk as f64 - 0.5).contains(&bx) && (-0.5..nd as f64 - 0.5).contains(&by) {
-            c.draw_series(std::iter::once(Circle::new(
-                (bx, by),
-                7,
-                BLACK.stroke_width(2),
-            )))?;
-        }
-        // The penetration limit of "sensible" as a vertical line between columns.
-        if let Some(i) = ks
-            .iter()
+    } else {
+        let e = cell.impact.restitution;
+        (diverging(e), format!("{e:.2}"))
+    };
+    c.draw_series(std::iter::once(Rectangle::new(rect, fill.filled())))?;
+    let outline = if force {
+        cell.table.as_ref().is_some_and(|t| t.all)
+    } else {
+        cell.sensible
+    };
+    if outline {
+        c.draw_series(std::iter::once(Rectangle::new(
+            [(i - 0.46, j - 0.46), (i + 0.46, j + 0.46)],
+            BLACK.stroke_width(3),
+        )))?;
+    }
+    let colour = if force && fell { GREY } else { BLACK };
+    c.draw_series(std::iter::once(Text::new(
+        text,
+        (i - 0.3, j + 0.15),
+        (FONT, 12).into_font().color(&colour),
+    )))?;
+    Ok(())
+}
+
+/// A ground map's marks: each column's static penetration under its K_n label, the base's
+/// ground as a circle, and the penetration limit of "sensible" as a line between columns.
+fn ground_marks(area: &Area, c: &mut Chart, g: &GroundGrid) -> DrawResult {
+    let (s, cells) = (g.summary, g.cells);
+    let (nk, nd) = (g.ks.len(), g.ds.len());
+    for i in 0..nk {
+        let (px, py) = c.backend_coord(&(i as f64, -0.5));
+        area.draw_text(
+            &format!("{:.1}", cells[i * nd].penetration_mm),
+            &(FONT, 12).into_font().color(&RGBColor(44, 120, 44)),
+            (
+                px - 10 - area.get_base_pixel().0,
+                py + 22 - area.get_base_pixel().1,
+            ),
+        )?;
+    }
+    let pos =
+        |v: f64, (lo, hi, n): (f64, f64, u64)| (v / lo).ln() / (hi / lo).ln() * (n as f64 - 1.0);
+    let (bx, by) = (pos(s.base_kn, s.grid.kn), pos(s.base_dn, s.grid.dn));
+    if (-0.5..nk as f64 - 0.5).contains(&bx) && (-0.5..nd as f64 - 0.5).contains(&by) {
+        c.draw_series(std::iter::once(Circle::new(
+            (bx, by),
+            7,
+            BLACK.stroke_width(2),
+        )))?;
+    }
+    if let Some(i) =
+        g.ks.iter()
             .enumerate()
             .position(|(i, _)| cells[i * nd].penetration_mm <= SENSIBLE_PENETRATION_M * 1e3)
-        {
-            c.draw_series(std::iter::once(PathElement::new(
-                vec![(i as f64 - 0.5, -0.5), (i as f64 - 0.5, nd as f64 - 0.5)],
-                RGBColor(44, 160, 44).stroke_width(3),
-            )))?;
-        }
+    {
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(i as f64 - 0.5, -0.5), (i as f64 - 0.5, nd as f64 - 0.5)],
+            RGBColor(44, 160, 44).stroke_width(3),
+        )))?;
     }
-    root.present()?;
     Ok(())
 }
