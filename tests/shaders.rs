@@ -61,7 +61,10 @@ fn glsl(src: &str, stage: ShaderStage, what: &str) -> Module {
 }
 
 /// A vector or scalar type as (components, scalar kind, scalar bytes).
-fn shape(m: &Module, ty: naga::Handle<naga::Type>) -> (u32, ScalarKind, u8) {
+type Shape = (u32, ScalarKind, u8);
+
+/// The [`Shape`] of `ty`.
+fn shape(m: &Module, ty: naga::Handle<naga::Type>) -> Shape {
     match m.types[ty].inner {
         TypeInner::Vector { size, scalar } => (size as u32, scalar.kind, scalar.width),
         TypeInner::Scalar(scalar) => (1, scalar.kind, scalar.width),
@@ -71,7 +74,7 @@ fn shape(m: &Module, ty: naga::Handle<naga::Type>) -> (u32, ScalarKind, u8) {
 
 /// An entry point's user inputs or outputs as (location, name, shape), by location; builtins
 /// (the position) are left out.
-type Io = Vec<(u32, String, (u32, ScalarKind, u8))>;
+type Io = Vec<(u32, String, Shape)>;
 
 fn io(m: &Module, stage: ShaderStage, outputs: bool) -> Io {
     let ep = m.entry_points.iter().find(|e| e.stage == stage).unwrap();
@@ -104,7 +107,7 @@ fn io(m: &Module, stage: ShaderStage, outputs: bool) -> Io {
 }
 
 /// The uniform struct of the WGSL: (name, offset, shape) of each member and its size.
-fn wgsl_uniforms(m: &Module) -> (Vec<(String, u32, (u32, ScalarKind, u8))>, u32) {
+fn wgsl_uniforms(m: &Module) -> (Vec<(String, u32, Shape)>, u32) {
     let u = m
         .global_variables
         .iter()
@@ -334,9 +337,7 @@ fn the_glsl_twin_has_the_wgsl_interface_and_the_uniforms_webgl2_sets() {
         "scene.frag",
     );
     // The attributes: the same locations and types (names are the twin's own).
-    let strip = |io: Io| -> Vec<(u32, (u32, ScalarKind, u8))> {
-        io.into_iter().map(|(l, _, s)| (l, s)).collect()
-    };
+    let strip = |io: Io| -> Vec<(u32, Shape)> { io.into_iter().map(|(l, _, s)| (l, s)).collect() };
     let inputs = io(&vert, ShaderStage::Vertex, false);
     assert_eq!(strip(inputs), strip(io(&w, ShaderStage::Vertex, false)));
     // The varyings: what the vertex stage writes the fragment stage reads, by name (ES links
@@ -345,11 +346,10 @@ fn the_glsl_twin_has_the_wgsl_interface_and_the_uniforms_webgl2_sets() {
         io(&vert, ShaderStage::Vertex, true),
         io(&frag, ShaderStage::Fragment, false),
     );
-    let names = |io: &Io| -> Vec<(String, (u32, ScalarKind, u8))> {
-        io.iter().map(|(_, n, s)| (n.clone(), *s)).collect()
-    };
+    let names =
+        |io: &Io| -> Vec<(String, Shape)> { io.iter().map(|(_, n, s)| (n.clone(), *s)).collect() };
     assert_eq!(names(&out), names(&inp), "varyings");
-    let shapes = |io: &Io| -> Vec<(u32, ScalarKind, u8)> { io.iter().map(|x| x.2).collect() };
+    let shapes = |io: &Io| -> Vec<Shape> { io.iter().map(|x| x.2).collect() };
     assert_eq!(
         shapes(&out),
         shapes(&io(&w, ShaderStage::Vertex, true)),
@@ -362,7 +362,7 @@ fn the_glsl_twin_has_the_wgsl_interface_and_the_uniforms_webgl2_sets() {
     );
     // The uniforms: one per member of the WGSL struct, `u_` + its name, of its type; and
     // exactly the ones the WebGL2 backend looks up.
-    let mut uniforms: Vec<(String, (u32, ScalarKind, u8))> = vert
+    let mut uniforms: Vec<(String, Shape)> = vert
         .global_variables
         .iter()
         .map(|(_, g)| g)
@@ -371,7 +371,7 @@ fn the_glsl_twin_has_the_wgsl_interface_and_the_uniforms_webgl2_sets() {
         .collect();
     uniforms.sort();
     let (fields, _) = wgsl_uniforms(&w);
-    let mut expected: Vec<(String, (u32, ScalarKind, u8))> = fields
+    let mut expected: Vec<(String, Shape)> = fields
         .into_iter()
         .map(|(n, _, s)| (format!("u_{n}"), s))
         .collect();
