@@ -342,8 +342,9 @@ fn random_valid_events_round_trip_and_replay() {
                 || matches!(p.key, "kv" | "vdes" | "h1" | "ktor" | "kp" | "mu")
         })
         .collect();
-    // Invalid event lists are rejected and replaced (`prop_assume!`), so every one of the 64
-    // cases is a valid one that ran; `valid` counts them to be sure.
+    // Every case has at least one event; invalid lists are rejected and replaced
+    // (`prop_assume!`), so each of the 64 cases is a valid list of events that ran (`valid`
+    // counts them to be sure). Were every list refused, proptest would fail on the rejects.
     let cases = 64;
     let mut runner = TestRunner::new(Config {
         cases,
@@ -362,7 +363,7 @@ fn random_valid_events_round_trip_and_replay() {
                     0.001f64..0.5,
                     any::<bool>(),
                 ),
-                0..6,
+                1..6,
             ),
             |evs| {
                 let mut p = builtin("paper").unwrap();
