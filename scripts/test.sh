@@ -12,11 +12,13 @@ step() { printf '\n==> %s\n' "$*"; }
 # Variables the tests read that would narrow what runs (BIPED_PRESET_CASES=0 runs no random
 # preset, BIPED_BACKENDS=webgl2 drops WebGPU), change which cases run (BIPED_PRESET_SEED), or
 # point the tests at another build than the one this script makes (BIPED_BIN, BIPED_DIST,
-# BIPED_NODE_PKG, WEB_BUILD_BIN): a run with any of them set is not the whole suite, so it is
-# refused. To run a part alone with them, run that part's command (docs/testing.md).
-for v in BIPED_PRESET_CASES BIPED_PRESET_SEED BIPED_BACKENDS BIPED_BIN BIPED_DIST BIPED_NODE_PKG WEB_BUILD_BIN; do
+# BIPED_NODE_PKG, WEB_BUILD_BIN), or rewrite what a test checks (BIPED_UPDATE_DTS regenerates
+# web/biped-types.d.ts instead of comparing it): a run with any of them set is not the whole
+# suite, so it is refused. To run a part alone with them, run that part's command
+# (docs/testing.md).
+for v in BIPED_PRESET_CASES BIPED_PRESET_SEED BIPED_BACKENDS BIPED_BIN BIPED_DIST BIPED_NODE_PKG WEB_BUILD_BIN BIPED_UPDATE_DTS; do
   if [ -n "${!v:-}" ]; then
-    echo "scripts/test.sh: $v is set (${!v}); it would narrow the tests or test another build: unset it (docs/testing.md runs a part alone)" >&2
+    echo "scripts/test.sh: $v is set (${!v}); a full run must not narrow, redirect or rewrite what the tests check: unset it (docs/testing.md runs a part alone)" >&2
     exit 2
   fi
 done
