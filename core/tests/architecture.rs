@@ -23,6 +23,7 @@ const LAYERS: &[&[&str]] = &[
     &["run"],
     &["compare", "scenarios", "sweep", "timeline"],
     &["analysis"],
+    &["tune"],
     &["jobs"],
 ];
 

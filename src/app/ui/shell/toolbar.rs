@@ -38,6 +38,34 @@ fn button_ui(ui: &mut egui::Ui, t: &mut Tuner, c: Command, width: Option<f32>) {
     }
 }
 
+/// Width from which every command has its own button, points.
+const FULL_W: f32 = 1240.0;
+
+/// The ⋯ menu of `commands` (a toggle that is on is ticked).
+fn more_menu_ui(ui: &mut egui::Ui, t: &mut Tuner, commands: &[Command]) {
+    let names: Vec<&str> = commands.iter().map(|c| c.label(t)).collect();
+    let min_h = if t.view.narrow { TAP_PX } else { 20.0 };
+    ui.menu_button(egui::RichText::new("⋯").size(18.0), |ui| {
+        for c in commands {
+            let text = match c.is_on(t) {
+                Some(true) => format!("✔ {}", c.label(t)),
+                _ => c.label(t).to_string(),
+            };
+            let b = egui::Button::new(text).min_size(egui::vec2(180.0, min_h));
+            if ui
+                .add_enabled(c.enabled(t), b)
+                .on_hover_text(c.tooltip())
+                .clicked()
+            {
+                c.apply(t);
+                ui.close();
+            }
+        }
+    })
+    .response
+    .on_hover_text(format!("More: {}", names.join(", ")));
+}
+
 impl Screen {
     /// The toolbar's contents: one line in a wide window (a long preset name is cut, never
     /// wrapping the line); on a narrow screen two rows of 44-point tap targets, the rarer
@@ -47,20 +75,22 @@ impl Screen {
             self.narrow_toolbar_ui(ui, t);
             return;
         }
-        ui.horizontal_wrapped(|ui| {
-            {
-                ui.heading("Compliant biped");
-                if !t.view.params_wide {
-                    button_ui(ui, t, Command::ToggleParams, None);
-                }
+        // Below this width the rarer commands go into the ⋯ menu: the toolbar never wraps.
+        let full = ui.available_width() >= FULL_W;
+        ui.horizontal(|ui| {
+            if full {
+                ui.strong("Compliant biped");
+            }
+            if !t.view.params_wide {
+                button_ui(ui, t, Command::ToggleParams, None);
             }
             self.preset_menu_ui(ui, t);
             ui.separator();
             button_ui(ui, t, Command::PlayPause, Some(64.0));
             button_ui(ui, t, Command::Step, None);
             button_ui(ui, t, Command::Reset, None);
-            ui.label("speed");
             let mut speed = t.driver.speed();
+            ui.spacing_mut().slider_width = 90.0;
             ui.add(
                 egui::Slider::new(&mut speed, SPEED_RANGE.0..=SPEED_RANGE.1)
                     .logarithmic(true)
@@ -72,13 +102,28 @@ impl Screen {
             ui.separator();
             button_ui(ui, t, Command::Undo, None);
             button_ui(ui, t, Command::Redo, None);
-            button_ui(ui, t, Command::CopyLink, None);
-            button_ui(ui, t, Command::DownloadCsv, None);
+            if full {
+                button_ui(ui, t, Command::CopyLink, None);
+                button_ui(ui, t, Command::DownloadCsv, None);
+            }
             button_ui(ui, t, Command::TogglePlots, None);
             button_ui(ui, t, Command::ToggleMap, None);
             button_ui(ui, t, Command::TogglePushTest, None);
-            button_ui(ui, t, Command::ToggleShortcuts, None);
-            button_ui(ui, t, Command::ToggleHelp, None);
+            if full {
+                button_ui(ui, t, Command::ToggleShortcuts, None);
+                button_ui(ui, t, Command::ToggleHelp, None);
+            } else {
+                more_menu_ui(
+                    ui,
+                    t,
+                    &[
+                        Command::CopyLink,
+                        Command::DownloadCsv,
+                        Command::ToggleShortcuts,
+                        Command::ToggleHelp,
+                    ],
+                );
+            }
         });
     }
 
@@ -118,8 +163,10 @@ impl Screen {
             )
             .on_hover_text("Simulation speed against real time");
             t.driver.set_speed(speed);
-            ui.menu_button(egui::RichText::new("⋯").size(20.0), |ui| {
-                for c in [
+            more_menu_ui(
+                ui,
+                t,
+                &[
                     Command::CopyLink,
                     Command::DownloadCsv,
                     Command::TogglePlots,
@@ -127,20 +174,8 @@ impl Screen {
                     Command::TogglePushTest,
                     Command::ToggleShortcuts,
                     Command::ToggleHelp,
-                ] {
-                    let text = match c.is_on(t) {
-                        Some(true) => format!("✔ {}", c.label(t)),
-                        _ => c.label(t).to_string(),
-                    };
-                    let b = egui::Button::new(text).min_size(egui::vec2(180.0, TAP_PX));
-                    if ui.add_enabled(c.enabled(t), b).clicked() {
-                        c.apply(t);
-                        ui.close();
-                    }
-                }
-            })
-            .response
-            .on_hover_text("More: link, CSV, plots, map, push test, shortcuts, help");
+                ],
+            );
         });
     }
 
