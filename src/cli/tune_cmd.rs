@@ -152,9 +152,8 @@ pub fn run(a: TuneArgs) -> Result<(), CliError> {
 
 /// Reads an objective file: a sweep definition as JSON (a map), or the objective's text.
 pub(super) fn objective_file(path: &Path) -> Result<String, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError::io("read the objective file", path, e)
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::io("read the objective file", path, e))?;
     let t = text.trim();
     if t.starts_with('{') {
         let def: SweepDef = serde_json::from_str(t).map_err(|e| {
@@ -278,8 +277,7 @@ fn tune(a: &SpecArgs, jobs: Option<usize>, out: Option<&Path>) -> Result<(), Cli
     let problem = search.problem().map_err(|e| CliError::input("", e))?;
     let pool = super::thread_pool(jobs)?;
     if let Some(d) = out {
-        std::fs::create_dir_all(d)
-            .map_err(|e| CliError::io("create", d, e))?;
+        std::fs::create_dir_all(d).map_err(|e| CliError::io("create", d, e))?;
         write_atomic(d, EVALUATIONS, b"")?;
     }
     let per_candidate = problem.objective.cases(Split::Train).len() as u64;
@@ -488,8 +486,8 @@ fn convergence(
 }
 
 fn read_state(path: &Path) -> Result<Search, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::io("read the state", path, e))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| CliError::io("read the state", path, e))?;
     serde_json::from_str(&text).map_err(|e| {
         CliError::flag(
             "--state",
@@ -503,18 +501,16 @@ fn write_state(path: &Path, s: &Search) -> Result<(), CliError> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .ok_or_else(|| CliError::flag("--state", format!("{} is not a file name", path.display())))?;
+    let name = path.file_name().and_then(|n| n.to_str()).ok_or_else(|| {
+        CliError::flag("--state", format!("{} is not a file name", path.display()))
+    })?;
     write_atomic(dir, name, serde_json::to_string(s)?.as_bytes()).map(|_| ())
 }
 
 fn init(a: InitArgs) -> Result<(), CliError> {
     let spec = a.spec.spec()?;
     let search = new_search(&spec)?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| CliError::io("create", &a.out, e))?;
+    std::fs::create_dir_all(&a.out).map_err(|e| CliError::io("create", &a.out, e))?;
     write_atomic(&a.out, EVALUATIONS, b"")?;
     write_state(&a.state, &search)?;
     println!(
@@ -530,8 +526,7 @@ fn ask(a: AskArgs) -> Result<(), CliError> {
     write_state(&a.state, &search)?;
     let mut tasks = Vec::new();
     if let Some(dir) = &a.tasks {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::io("create", dir, e))?;
+        std::fs::create_dir_all(dir).map_err(|e| CliError::io("create", dir, e))?;
         for c in &cs {
             let t = Task {
                 spec: search.spec().clone(),
@@ -563,8 +558,7 @@ fn eval(a: EvalArgs) -> Result<(), CliError> {
             .map_err(|e| CliError::io("read the task from", "standard input", e))?;
         s
     } else {
-        std::fs::read_to_string(&a.task)
-            .map_err(|e| CliError::io("read the task", &a.task, e))?
+        std::fs::read_to_string(&a.task).map_err(|e| CliError::io("read the task", &a.task, e))?
     };
     let t: Task = serde_json::from_str(&text)
         .map_err(|e| CliError::flag("--task", format!("not a tune task: {e}")))?;
@@ -586,10 +580,7 @@ fn tell(a: TellArgs) -> Result<(), CliError> {
         texts.push(s);
     }
     for p in &a.evaluations {
-        texts.push(
-            std::fs::read_to_string(p)
-                .map_err(|e| CliError::io("read", p, e))?,
-        );
+        texts.push(std::fs::read_to_string(p).map_err(|e| CliError::io("read", p, e))?);
     }
     let mut evals: Vec<Evaluation> = Vec::new();
     for t in &texts {

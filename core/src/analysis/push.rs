@@ -27,6 +27,7 @@ use crate::events::{sample_index, sample_time, Action, Event, Push, Schedule, MA
 use crate::metrics::StepRecord;
 use crate::preset::{fragment, Preset};
 use crate::run::Run;
+use crate::walk::FallReason;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -282,7 +283,7 @@ impl Prepared {
     fn judge(&self, p: &Preset, r: &Run, t_push: f64, v_ref: f64, impulse: f64) -> Trial {
         let w = r.walker();
         let fall = match &w.status {
-            crate::walk::Status::Fallen { time, reason } => Some((*time, reason.as_str())),
+            crate::walk::Status::Fallen { time, reason } => Some((*time, reason)),
             crate::walk::Status::Walking => None,
         };
         let band = Band {
@@ -311,7 +312,7 @@ enum Unsurvived {
         /// When, s.
         time: f64,
         /// The walk's fall reason.
-        reason: String,
+        reason: FallReason,
     },
     /// The trial's last part had no MSM to judge.
     #[error("no MSM in the last {window_s} s")]
@@ -356,11 +357,15 @@ impl Band {
 
     /// The steps to recover if the walk survived, else why not. `fall` is the fall's time and
     /// reason, `msms` the (time, speed) of every MSM after the push started, in order.
-    fn verdict(&self, fall: Option<(f64, &str)>, msms: &[(f64, f64)]) -> Result<usize, Unsurvived> {
+    fn verdict(
+        &self,
+        fall: Option<(f64, &FallReason)>,
+        msms: &[(f64, f64)],
+    ) -> Result<usize, Unsurvived> {
         if let Some((time, reason)) = fall {
             return Err(Unsurvived::Fell {
                 time,
-                reason: reason.to_string(),
+                reason: reason.clone(),
             });
         }
         let mut window = msms.iter().filter(|x| x.0 >= self.window_start).peekable();
@@ -629,10 +634,14 @@ mod tests {
         // Out of the band before the window only: survived, the steps counted.
         assert_eq!(BAND.verdict(None, &[(9.9, 0.0), (10.0, 0.5)]), Ok(1));
         // A fall fails whatever the speeds; so does a window without an MSM.
-        let fell = BAND.verdict(Some((7.25, "hip below 0.3 m")), &msms);
+        let hip = FallReason::HipLow {
+            clearance_m: 0.25,
+            limit_m: 0.3,
+        };
+        let fell = BAND.verdict(Some((7.25, &hip)), &msms);
         assert_eq!(
             fell.unwrap_err().to_string(),
-            "fell at 7.250 s: hip below 0.3 m"
+            format!("fell at 7.250 s: {hip}")
         );
         let none = BAND.verdict(None, &[(5.0, 0.5), (9.99, 0.5)]);
         assert_eq!(none, Err(Unsurvived::NoMsm { window_s: 5.0 }));
