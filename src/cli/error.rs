@@ -65,6 +65,9 @@ pub enum CliError {
     /// A figure that could not be drawn or written.
     #[error(transparent)]
     Figure(#[from] FigureError),
+    /// The video could not be made.
+    #[error(transparent)]
+    Video(#[from] crate::video::VideoError),
     /// A bug: the work on one item panicked (its message is on stderr already).
     #[error("internal error in item {item} (please report this)")]
     Internal {

@@ -5,7 +5,8 @@
 
 use super::output::{self, check_space, Staged};
 use super::{preset_arg, CliError};
-use crate::figures::{self, FigureInput, Overlay};
+use crate::figures::{self, FigureInput, Format, Overlay};
+use crate::video::Recorder;
 use biped_core::compare::compare;
 use biped_core::preset::{comparison_fragment, fragment, link, Preset};
 use biped_core::run;
@@ -44,6 +45,16 @@ pub struct RunArgs {
     /// Base URL of the share link in the summary.
     #[arg(long, default_value = super::DEFAULT_BASE_URL)]
     base_url: String,
+    /// With --out: `svg` also writes the figures as SVG beside the PNGs.
+    #[arg(long, value_name = "FORMAT", default_value = "png", value_parser = ["png", "svg"])]
+    figures: String,
+    /// Render the walk as an animated GIF: the walker, the ground and the contact forces, for
+    /// papers and slides (one run, not a comparison).
+    #[arg(long, value_name = "FILE.gif")]
+    video: Option<PathBuf>,
+    /// Frames per second of simulated time in --video (1 to 50; real time when played).
+    #[arg(long, default_value_t = 25, requires = "video")]
+    fps: u32,
 }
 
 /// Version of the summary's keys (`schema` in the JSON). Keys are only ever added: a renamed
@@ -62,6 +73,7 @@ pub const LEGACY_KEYS: &[(&str, &str)] = &[
 fn out_names() -> Vec<&'static str> {
     let mut names = vec!["summary.json", "trace.csv", "steps.csv", "a", "b"];
     names.extend(figures::FILES);
+    names.extend(figures::SVG_FILES);
     names
 }
 
@@ -80,7 +92,17 @@ fn space_needed(walks: &[(f64, f64)]) -> (u64, String) {
 }
 
 pub fn run(a: RunArgs) -> Result<(), CliError> {
+    if a.figures == "svg" && a.out.is_none() {
+        return Err(CliError::Usage(
+            "--figures svg writes into the --out directory: give --out DIR",
+        ));
+    }
     let (main, named) = preset_arg::resolve_pair(&a.preset, &a.set)?;
+    if a.video.is_some() && (a.compare.is_some() || named.is_some()) {
+        return Err(CliError::Usage(
+            "--video records one run: give it without --compare or a comparison link",
+        ));
+    }
     match (&a.compare, named) {
         (Some(_), Some(_)) => Err(CliError::Usage(
             "--preset already names a comparison run (a=…): give --compare or a link with a=, not both",
@@ -106,12 +128,42 @@ fn single(a: &RunArgs, preset: &Preset) -> Result<(), CliError> {
         None => None,
     };
     let dir = staged.as_ref().map(|s| s.dir().to_path_buf());
-    let done = walk_one(preset, duration, dir.as_deref(), &a.base_url, "")?;
+    let mut recorder = match &a.video {
+        Some(path) => Some(Recorder::new(
+            path,
+            &preset.setup(),
+            a.fps,
+            format!("preset {}", preset.base),
+        )?),
+        None => None,
+    };
+    let done = walk_one(
+        preset,
+        duration,
+        dir.as_deref(),
+        &a.base_url,
+        "",
+        recorder.as_mut(),
+    )?;
     let mut json = done.json;
+    if let (Some(r), Some(path)) = (recorder, &a.video) {
+        let every = r.every();
+        let frames = r.finish()?;
+        json["video"] = serde_json::json!({
+            "file": path.display().to_string(),
+            "frames": frames,
+            "fps": a.fps,
+            "samples_per_frame": every,
+        });
+    }
     if let (Some(s), Some(dir)) = (staged, &dir) {
         let input = figure_input(preset, &done.samples, &done.walker, None);
         let figs = figures::write_all(dir, &input)?;
         json["figures"] = final_paths(&s, &figs).into();
+        if a.figures == "svg" {
+            let svg = figures::write_as(dir, &input, Format::Svg)?;
+            json["figures_svg"] = final_paths(&s, &svg).into();
+        }
         write_json(&dir.join("summary.json"), &json)?;
         s.commit()?;
     }
@@ -147,8 +199,8 @@ fn comparison(a: &RunArgs, pa: &Preset, pb: &Preset) -> Result<(), CliError> {
     let dir = staged.as_ref().map(|s| s.dir().to_path_buf());
     let sub = |name: &str| dir.as_ref().map(|d| d.join(name));
     let (dir_a, dir_b) = (sub("a"), sub("b"));
-    let ra = walk_one(pa, da, dir_a.as_deref(), &a.base_url, "A: ")?;
-    let rb = walk_one(pb, db, dir_b.as_deref(), &a.base_url, "B: ")?;
+    let ra = walk_one(pa, da, dir_a.as_deref(), &a.base_url, "A: ", None)?;
+    let rb = walk_one(pb, db, dir_b.as_deref(), &a.base_url, "B: ", None)?;
     let table = compare(&ra.walker.summary(), &rb.walker.summary());
     let frag = comparison_fragment(pb, pa);
     let base = a.base_url.split('#').next().unwrap_or(&a.base_url);
@@ -170,6 +222,10 @@ fn comparison(a: &RunArgs, pa: &Preset, pb: &Preset) -> Result<(), CliError> {
         let input = figure_input(pb, &rb.samples, &rb.walker, Some(overlay));
         let figs = figures::write_all(dir, &input)?;
         json["figures"] = final_paths(&s, &figs).into();
+        if a.figures == "svg" {
+            let svg = figures::write_as(dir, &input, Format::Svg)?;
+            json["figures_svg"] = final_paths(&s, &svg).into();
+        }
         write_json(&dir.join("summary.json"), &json)?;
         s.commit()?;
     }
@@ -206,14 +262,15 @@ fn summary_json(
     Ok(json)
 }
 
-/// Walks `preset` for `duration` s; with `dir`, writes trace.csv and steps.csv there. `who`
-/// prefixes error messages ("A: ", "B: " in a comparison).
+/// Walks `preset` for `duration` s; with `dir`, writes trace.csv and steps.csv there; with
+/// `video`, hands it every sample. `who` prefixes error messages ("A: ", "B: " in a comparison).
 fn walk_one(
     preset: &Preset,
     duration: f64,
     dir: Option<&Path>,
     base_url: &str,
     who: &str,
+    mut video: Option<&mut Recorder>,
 ) -> Result<Walked, CliError> {
     let mut csv = match dir {
         Some(dir) => {
@@ -241,7 +298,13 @@ fn walk_one(
     });
     let mut row = String::with_capacity(1024);
     let mut io_error: Option<std::io::Error> = None;
+    let mut video_error: Option<crate::video::VideoError> = None;
     let walker = run::walk(preset, duration, |s| {
+        if let Some(v) = video.as_deref_mut() {
+            if video_error.is_none() {
+                video_error = v.sample(s).err();
+            }
+        }
         if let Some((w, _)) = csv.as_mut() {
             if io_error.is_none() {
                 row.clear();
@@ -267,6 +330,9 @@ fn walk_one(
     })?;
     if let Some(pb) = progress {
         pb.finish_and_clear();
+    }
+    if let Some(e) = video_error {
+        return Err(e.into());
     }
     let json = summary_json(&walker, duration, preset, base_url)?;
     if let (Some(dir), Some((mut w, path))) = (dir, csv) {
