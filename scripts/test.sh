@@ -24,9 +24,9 @@ for v in BIPED_PRESET_CASES BIPED_PRESET_SEED BIPED_BACKENDS BIPED_BIN BIPED_DIS
   fi
 done
 # Set by a cluster or a shell, never meant for the tests: a Slurm array task's or a Kubernetes
-# Indexed Job's index would make `biped sweep` in the CLI tests run one shard, and PROPTEST_*
-# would change the property tests' runner. Cleared.
-for v in $(compgen -e | grep -E '^(SLURM_ARRAY_TASK_(ID|COUNT|MIN|MAX|STEP)|JOB_COMPLETION_INDEX|PROPTEST_.*)$' || true); do
+# Indexed Job's index would make `biped sweep` in the CLI tests run one shard, PROPTEST_* would
+# change the property tests' runner, PYTEST_ADDOPTS which Python tests run. Cleared.
+for v in $(compgen -e | grep -E '^(SLURM_ARRAY_TASK_(ID|COUNT|MIN|MAX|STEP)|JOB_COMPLETION_INDEX|PROPTEST_.*|PYTEST_ADDOPTS)$' || true); do
   echo "scripts/test.sh: clearing $v"
   unset "$v"
 done
