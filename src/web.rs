@@ -405,7 +405,7 @@ impl WebHandle {
 
     /// Makes evaluation `index` (negative: the best) the run's parameters in one undo step;
     /// "" or why not.
-    pub fn tune_adopt(&self, index: i64) -> String {
+    pub fn tune_adopt(&self, index: i32) -> String {
         let i = usize::try_from(index).ok();
         self.answer(|a| a.tuner.adopt_tuned(i))
     }

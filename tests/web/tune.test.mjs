@@ -20,8 +20,12 @@ import { ARTIFACTS, BIPED_BIN, appState, assertBackend, launch, need, openApp, s
 const T_TEST = 400_000;
 const T_READY = 120_000;
 const BACKENDS = ['webgpu', 'webgl2'];
-/** Four candidates in generations of two, on a two-cell map of 2-s walks: a minute or so here. */
-const SPEC = 'free=kv:0.3:2;duration=2;budget=4;popsize=2;seed=3;objective=map=vdes=0.5,0.9';
+/** Four candidates in generations of two, on a two-cell map of 2-s walks, from a K_v too low to
+ * walk both cells (score 0.5): the search finds 0.75 (`biped tune` with this spec). */
+const START = 'v=1&preset=paper&kv=0.35';
+const SPEC = 'free=kv:0.3:2,h1:0.06:0.2;duration=2;budget=4;popsize=2;seed=3;objective=map=vdes=0.5,0.9';
+/** The fragment of a link (what link() and best_link share). @param {string} l */
+const frag = (l) => l.slice(l.indexOf('#') + 1);
 
 let server;
 before(async () => {
@@ -64,7 +68,7 @@ for (const backend of BACKENDS) {
     });
 
     test('a search finishes in the workers, its best never falls, its evaluations are the CLI\'s, Adopt opens the best', { timeout: T_TEST }, async () => {
-      const { page, context, errors } = await openApp(browser, server.url, 'v=1&preset=paper');
+      const { page, context, errors } = await openApp(browser, server.url, START);
       try {
         await ready(page, backend);
         assert.equal(await page.evaluate((s) => window.biped.tune(s), SPEC), '');
@@ -83,7 +87,7 @@ for (const backend of BACKENDS) {
         for (let i = 1; i < t.history.length; i++) {
           assert.ok(t.history[i].best_score >= t.history[i - 1].best_score, `best so far never falls: ${JSON.stringify(t.history)}`);
         }
-        assert.ok(t.best_score !== null && t.start_score !== null && t.best_score >= t.start_score, 'the best is no worse than the start');
+        assert.ok(t.best_score !== null && t.start_score !== null && t.best_score > t.start_score, `the search improves on its start: ${t.start_score} → ${t.best_score}`);
         assert.ok(t.tune_link && /(^|&)tune=/.test(t.tune_link), `the search's link: ${t.tune_link}`);
         assert.ok(t.rect, 'the convergence chart is drawn');
         await page.screenshot({ path: path.join(ARTIFACTS, `tune-${backend}.png`) });
@@ -96,8 +100,10 @@ for (const backend of BACKENDS) {
         assert.equal(await page.evaluate(() => window.biped.tune_adopt()), '');
         const adopted = await page.evaluate(() => window.biped.link());
         assert.ok(t.best_link, 'a best link');
-        assert.ok(adopted.includes(t.best_link.replace(/^#/, '').split('&tune=')[0]), `adopted ${adopted}, best ${t.best_link}`);
-        assert.notEqual(adopted, before_link);
+        assert.equal(frag(adopted), frag(t.best_link), 'link() is the best\'s');
+        assert.notEqual(frag(adopted), frag(before_link));
+        assert.equal(await page.evaluate(() => window.biped.undo()), true, 'Adopt is one undo step');
+        await waitFor(page, (l) => window.biped.link() === l, before_link, 'the start back after Undo');
         assert.match(await page.evaluate(() => window.biped.tune_adopt(999)), /./, 'adopting an evaluation that is not there is refused');
         assert.deepEqual(errors, []);
       } finally {
@@ -106,11 +112,11 @@ for (const backend of BACKENDS) {
     });
 
     test('Stop, then Resume: the same search as without the stop; a bad search text is one notice', { timeout: T_TEST }, async () => {
-      const { page, context, errors } = await openApp(browser, server.url, 'v=1&preset=paper');
+      const { page, context, errors } = await openApp(browser, server.url, START);
       try {
         await ready(page, backend);
         const link = await page.evaluate(() => window.biped.link());
-        assert.match(await page.evaluate(() => window.biped.tune('free=nosuchkey;budget=4')), /nosuchkey/);
+        assert.match(await page.evaluate(() => window.biped.tune('free=nosuchkey;budget=4;objective=rough')), /nosuchkey/);
         assert.equal(await page.evaluate(() => window.biped.link()), link, 'a refused search leaves the run as it was');
         assert.equal(await page.evaluate((s) => window.biped.tune(s), SPEC), '');
         await waitFor(page, () => JSON.parse(window.biped.tune_state()).walks_done > 0, null, 'the first walks');
