@@ -101,66 +101,94 @@ pub fn experiment_ui(ui: &mut egui::Ui, d: &mut Driver) -> Option<String> {
                          the next reset.",
                     );
             });
-            let n = d.events().len();
-            ui.horizontal(|ui| {
-                ui.label(format!("{n} event{}", if n == 1 { "" } else { "s" }));
-                if n > 0 && ui.button("Clear events").on_hover_text("Drop every event and restart").clicked() {
-                    if let Err(e) = d.clear_events() {
-                        msg = Some(format!("not restarted: {e}"));
-                    }
-                }
-            });
-            // A list of fixed height, newest at the bottom: adding an event moves nothing below.
-            let w = ui.available_width();
-            ui.allocate_ui(egui::vec2(w, LISTED), |ui| {
-                egui::ScrollArea::vertical()
-                    .id_salt("events")
-                    .max_height(LISTED)
-                    .auto_shrink([false, false])
-                    .stick_to_bottom(true)
-                    .show(ui, |ui| {
-                        if n == 0 {
-                            ui.label(RichText::new("no events: pushes and recorded edits are listed here").small().weak());
-                        }
-                        for e in d.events() {
-                            ui.monospace(describe(e));
-                        }
-                    });
-            });
+            if let Some(m) = events_ui(ui, d) {
+                msg = Some(m);
+            }
             ui.separator();
-            ui.horizontal(|ui| {
-                if ui
-                    .button("Pin as A")
-                    .on_hover_text("Keep this run for comparison: what runs next (another preset, a changed gain, a fork) is B")
-                    .clicked()
-                {
-                    msg = Some(match d.pin() {
-                        Ok(()) => "pinned as A: the next run is B".into(),
-                        Err(e) => e.to_string(),
-                    });
-                }
-                if d.pinned().is_some() && ui.button("Unpin").clicked() {
-                    d.unpin();
-                }
-            });
-            let table = d.ab_table();
-            if let (Some(p), Some((table, window))) = (d.pinned(), table) {
-                let n = p.preset.events.len();
-                ui.label(
-                    RichText::new(format!(
-                        "A: {} preset, {n} event{}, to {} s",
-                        p.preset.base,
-                        if n == 1 { "" } else { "s" },
-                        p.preset.until.unwrap_or(0.0)
-                    ))
-                    .small(),
-                )
-                .on_hover_text(biped_core::preset::fragment(&p.preset));
-                // The table scrolls sideways inside the panel: its width never widens the panel.
-                egui::ScrollArea::horizontal()
-                    .id_salt("ab table")
-                    .show(ui, |ui| compare::table_ui(ui, &table, window, p.done()));
+            if let Some(m) = ab_ui(ui, d) {
+                msg = Some(m);
             }
         });
+    msg
+}
+
+/// The run's events: their count, Clear, and a list of fixed height (newest at the bottom, so
+/// adding one moves nothing below). Returns a message.
+fn events_ui(ui: &mut egui::Ui, d: &mut Driver) -> Option<String> {
+    let mut msg = None;
+    let n = d.events().len();
+    ui.horizontal(|ui| {
+        ui.label(format!("{n} event{}", if n == 1 { "" } else { "s" }));
+        if n > 0
+            && ui
+                .button("Clear events")
+                .on_hover_text("Drop every event and restart")
+                .clicked()
+        {
+            if let Err(e) = d.clear_events() {
+                msg = Some(format!("not restarted: {e}"));
+            }
+        }
+    });
+    // A list of fixed height, newest at the bottom: adding an event moves nothing below.
+    let w = ui.available_width();
+    ui.allocate_ui(egui::vec2(w, LISTED), |ui| {
+        egui::ScrollArea::vertical()
+            .id_salt("events")
+            .max_height(LISTED)
+            .auto_shrink([false, false])
+            .stick_to_bottom(true)
+            .show(ui, |ui| {
+                if n == 0 {
+                    ui.label(
+                        RichText::new("no events: pushes and recorded edits are listed here")
+                            .small()
+                            .weak(),
+                    );
+                }
+                for e in d.events() {
+                    ui.monospace(describe(e));
+                }
+            });
+    });
+    msg
+}
+
+/// Pin as A, Unpin, and the A/B table when a run is pinned. Returns a message.
+fn ab_ui(ui: &mut egui::Ui, d: &mut Driver) -> Option<String> {
+    let mut msg = None;
+    ui.horizontal(|ui| {
+        if ui
+            .button("Pin as A")
+            .on_hover_text("Keep this run for comparison: what runs next (another preset, a changed gain, a fork) is B")
+            .clicked()
+        {
+            msg = Some(match d.pin() {
+                Ok(()) => "pinned as A: the next run is B".into(),
+                Err(e) => e.to_string(),
+            });
+        }
+        if d.pinned().is_some() && ui.button("Unpin").clicked() {
+            d.unpin();
+        }
+    });
+    let table = d.ab_table();
+    if let (Some(p), Some((table, window))) = (d.pinned(), table) {
+        let n = p.preset.events.len();
+        ui.label(
+            RichText::new(format!(
+                "A: {} preset, {n} event{}, to {} s",
+                p.preset.base,
+                if n == 1 { "" } else { "s" },
+                p.preset.until.unwrap_or(0.0)
+            ))
+            .small(),
+        )
+        .on_hover_text(biped_core::preset::fragment(&p.preset));
+        // The table scrolls sideways inside the panel: its width never widens the panel.
+        egui::ScrollArea::horizontal()
+            .id_salt("ab table")
+            .show(ui, |ui| compare::table_ui(ui, &table, window, p.done()));
+    }
     msg
 }

@@ -64,56 +64,7 @@ pub fn library_ui(ui: &mut egui::Ui, t: &mut Tuner, st: &mut LibraryUi) -> Optio
                     }
                 }
             });
-            let pal = theme::of(ui.ctx());
-            let mut action = None;
-            let n = t.library.entries().len();
-            if n == 0 {
-                ui.label(RichText::new("no runs kept yet").small().weak());
-            }
-            egui::ScrollArea::vertical()
-                .id_salt("library runs")
-                .max_height(120.0)
-                .show(ui, |ui| {
-                    let mut shown_n = 0;
-                    for (i, e) in t.library.entries().iter().enumerate() {
-                        ui.horizontal(|ui| {
-                            let mut on = t.library.is_shown(i);
-                            let tint = if on {
-                                let c = pal.library[shown_n % pal.library.len()];
-                                shown_n += 1;
-                                c
-                            } else {
-                                ui.visuals().text_color()
-                            };
-                            if ui
-                                .checkbox(&mut on, "")
-                                .on_hover_text(format!(
-                                    "show it beside this run (at most {MAX_SHOWN})"
-                                ))
-                                .changed()
-                            {
-                                action = Some((i, if on { 's' } else { 'h' }));
-                            }
-                            ui.add(egui::Label::new(RichText::new(&e.name).color(tint)).truncate())
-                                .on_hover_text(&e.link);
-                            ui.with_layout(
-                                egui::Layout::right_to_left(egui::Align::Center),
-                                |ui| {
-                                    if ui.small_button("✕").on_hover_text("forget it").clicked() {
-                                        action = Some((i, 'r'));
-                                    }
-                                    if ui
-                                        .small_button("Open")
-                                        .on_hover_text("make it the current run")
-                                        .clicked()
-                                    {
-                                        action = Some((i, 'o'));
-                                    }
-                                },
-                            );
-                        });
-                    }
-                });
+            let action = entries_ui(ui, t);
             if let Some((i, what)) = action {
                 let r = match what {
                     's' => t.library.show(i, true),
@@ -140,32 +91,88 @@ pub fn library_ui(ui: &mut egui::Ui, t: &mut Tuner, st: &mut LibraryUi) -> Optio
             if let Some(w) = table.window_s {
                 ui.label(RichText::new(format!("every run over 0 … {w:.3} s")).small());
             }
-            egui::ScrollArea::horizontal()
-                .id_salt("library table")
-                .show(ui, |ui| {
-                    egui::Grid::new("library grid")
-                        .striped(true)
-                        .spacing([10.0, 2.0])
-                        .show(ui, |ui| {
-                            ui.strong("");
-                            for c in &table.columns {
-                                ui.strong(c);
-                            }
-                            ui.end_row();
-                            for r in &table.rows {
-                                let unit = if r.unit.is_empty() {
-                                    String::new()
-                                } else {
-                                    format!(" ({})", r.unit)
-                                };
-                                ui.label(format!("{}{unit}", r.label));
-                                for v in &r.values {
-                                    ui.monospace(cell(v, &r.unit));
-                                }
-                                ui.end_row();
-                            }
-                        });
-                });
+            table_ui(ui, table);
         });
     msg
+}
+
+/// The kept runs, one row each: show beside this run, the name (its link on hover), Open and
+/// forget. Returns the row clicked and what to do ('s' show, 'h' hide, 'r' forget, 'o' open).
+fn entries_ui(ui: &mut egui::Ui, t: &Tuner) -> Option<(usize, char)> {
+    let pal = theme::of(ui.ctx());
+    let mut action = None;
+    let n = t.library.entries().len();
+    if n == 0 {
+        ui.label(RichText::new("no runs kept yet").small().weak());
+    }
+    egui::ScrollArea::vertical()
+        .id_salt("library runs")
+        .max_height(120.0)
+        .show(ui, |ui| {
+            let mut shown_n = 0;
+            for (i, e) in t.library.entries().iter().enumerate() {
+                ui.horizontal(|ui| {
+                    let mut on = t.library.is_shown(i);
+                    let tint = if on {
+                        let c = pal.library[shown_n % pal.library.len()];
+                        shown_n += 1;
+                        c
+                    } else {
+                        ui.visuals().text_color()
+                    };
+                    if ui
+                        .checkbox(&mut on, "")
+                        .on_hover_text(format!("show it beside this run (at most {MAX_SHOWN})"))
+                        .changed()
+                    {
+                        action = Some((i, if on { 's' } else { 'h' }));
+                    }
+                    ui.add(egui::Label::new(RichText::new(&e.name).color(tint)).truncate())
+                        .on_hover_text(&e.link);
+                    ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                        if ui.small_button("✕").on_hover_text("forget it").clicked() {
+                            action = Some((i, 'r'));
+                        }
+                        if ui
+                            .small_button("Open")
+                            .on_hover_text("make it the current run")
+                            .clicked()
+                        {
+                            action = Some((i, 'o'));
+                        }
+                    });
+                });
+            }
+        });
+    action
+}
+
+/// The library's table: one column per run shown, one row per measure with its unit.
+fn table_ui(ui: &mut egui::Ui, table: &LibraryState) {
+    egui::ScrollArea::horizontal()
+        .id_salt("library table")
+        .show(ui, |ui| {
+            egui::Grid::new("library grid")
+                .striped(true)
+                .spacing([10.0, 2.0])
+                .show(ui, |ui| {
+                    ui.strong("");
+                    for c in &table.columns {
+                        ui.strong(c);
+                    }
+                    ui.end_row();
+                    for r in &table.rows {
+                        let unit = if r.unit.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" ({})", r.unit)
+                        };
+                        ui.label(format!("{}{unit}", r.label));
+                        for v in &r.values {
+                            ui.monospace(cell(v, &r.unit));
+                        }
+                        ui.end_row();
+                    }
+                });
+        });
 }

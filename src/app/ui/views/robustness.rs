@@ -79,65 +79,7 @@ fn settings_ui(ui: &mut egui::Ui, m: &mut Robustness, preset: &Preset) {
         .spacing([6.0, 3.0])
         .show(ui, |ui| {
             for (k, name) in ["x", "y"].iter().enumerate() {
-                ui.label(*name);
-                let current = def.axes.get(k).map(|a| a.key.clone());
-                let mut pick = current.clone();
-                egui::ComboBox::from_id_salt(("map-axis", k))
-                    .selected_text(current.clone().unwrap_or_else(|| "none".into()))
-                    .show_ui(ui, |ui| {
-                        if k == 1 {
-                            ui.selectable_value(&mut pick, None, "none");
-                        }
-                        for key in &numeric {
-                            let label = param(key)
-                                .map(|p| format!("{key} ({})", p.label))
-                                .unwrap_or_default();
-                            ui.selectable_value(&mut pick, Some(key.to_string()), label);
-                        }
-                    });
-                if pick != current {
-                    changed = true;
-                    match pick {
-                        None => def.axes.truncate(1),
-                        Some(key) => {
-                            let p = param(&key).expect("a registry key");
-                            let (lo, hi) = p.slider_range();
-                            let a = range(&key, lo.max(p.min), hi.min(p.max));
-                            if k < def.axes.len() {
-                                def.axes[k] = a;
-                            } else {
-                                def.axes.push(a);
-                            }
-                        }
-                    }
-                }
-                if let Some(a) = def.axes.get_mut(k) {
-                    if a.values.is_none() {
-                        let mut lo = a.lo.unwrap_or(0.0);
-                        let mut hi = a.hi.unwrap_or(1.0);
-                        let mut n = a.n.unwrap_or(DEFAULT_N);
-                        let speed = ((hi - lo).abs() / 200.0).max(1e-6);
-                        changed |= ui
-                            .add(egui::DragValue::new(&mut lo).speed(speed).prefix("from "))
-                            .changed();
-                        changed |= ui
-                            .add(egui::DragValue::new(&mut hi).speed(speed).prefix("to "))
-                            .changed();
-                        changed |= ui
-                            .add(egui::DragValue::new(&mut n).range(1..=64).prefix("n "))
-                            .changed();
-                        (a.lo, a.hi, a.n) = (Some(lo), Some(hi), Some(n));
-                    } else {
-                        ui.label(a.to_text());
-                        ui.label("");
-                        ui.label("");
-                    }
-                } else {
-                    ui.label("");
-                    ui.label("");
-                    ui.label("");
-                }
-                ui.end_row();
+                changed |= axis_row_ui(ui, k, name, &mut def, &numeric);
             }
         });
     ui.horizontal(|ui| {
@@ -225,6 +167,78 @@ fn status_ui(ui: &mut egui::Ui, m: &mut Robustness) -> bool {
         ui.label(RichText::new(n).color(pal.notice));
     }
     download
+}
+
+/// One axis of the map's settings (x: `k` 0, y: 1): its key, and its range and count unless it
+/// lists values. Returns whether the definition changed.
+fn axis_row_ui(
+    ui: &mut egui::Ui,
+    k: usize,
+    name: &str,
+    def: &mut biped_core::sweep::SweepDef,
+    numeric: &[&str],
+) -> bool {
+    let mut changed = false;
+    ui.label(name);
+    let current = def.axes.get(k).map(|a| a.key.clone());
+    let mut pick = current.clone();
+    egui::ComboBox::from_id_salt(("map-axis", k))
+        .selected_text(current.clone().unwrap_or_else(|| "none".into()))
+        .show_ui(ui, |ui| {
+            if k == 1 {
+                ui.selectable_value(&mut pick, None, "none");
+            }
+            for key in numeric {
+                let label = param(key)
+                    .map(|p| format!("{key} ({})", p.label))
+                    .unwrap_or_default();
+                ui.selectable_value(&mut pick, Some(key.to_string()), label);
+            }
+        });
+    if pick != current {
+        changed = true;
+        match pick {
+            None => def.axes.truncate(1),
+            Some(key) => {
+                let p = param(&key).expect("a registry key");
+                let (lo, hi) = p.slider_range();
+                let a = range(&key, lo.max(p.min), hi.min(p.max));
+                if k < def.axes.len() {
+                    def.axes[k] = a;
+                } else {
+                    def.axes.push(a);
+                }
+            }
+        }
+    }
+    if let Some(a) = def.axes.get_mut(k) {
+        if a.values.is_none() {
+            let mut lo = a.lo.unwrap_or(0.0);
+            let mut hi = a.hi.unwrap_or(1.0);
+            let mut n = a.n.unwrap_or(DEFAULT_N);
+            let speed = ((hi - lo).abs() / 200.0).max(1e-6);
+            changed |= ui
+                .add(egui::DragValue::new(&mut lo).speed(speed).prefix("from "))
+                .changed();
+            changed |= ui
+                .add(egui::DragValue::new(&mut hi).speed(speed).prefix("to "))
+                .changed();
+            changed |= ui
+                .add(egui::DragValue::new(&mut n).range(1..=64).prefix("n "))
+                .changed();
+            (a.lo, a.hi, a.n) = (Some(lo), Some(hi), Some(n));
+        } else {
+            ui.label(a.to_text());
+            ui.label("");
+            ui.label("");
+        }
+    } else {
+        ui.label("");
+        ui.label("");
+        ui.label("");
+    }
+    ui.end_row();
+    changed
 }
 
 /// Where the heatmap's cells are on screen: the grid's rectangle and one cell's size.
@@ -342,9 +356,9 @@ fn heatmap_ui(ui: &mut egui::Ui, m: &mut Robustness, current: &Preset) {
         let [a, b] = e.corners();
         painter.line_segment([grid.corner(a.0, a.1), grid.corner(b.0, b.1)], edge);
     }
-    axes_labels(&painter, &grid, full, axes, &pal);
-    let marker = operating_point(&painter, &grid, axes, current, &pal);
-    legend(&painter, &grid, lo, hi, metric, &pal);
+    axes_labels(&painter, &grid, full, axes, pal);
+    let marker = operating_point(&painter, &grid, axes, current, pal);
+    legend(&painter, &grid, lo, hi, metric, pal);
     ui.label(
         RichText::new(format!(
             "{} · thick line: success rate ≥ 0.5 · grey: no value · ⊕ this run · click a cell to open its run",

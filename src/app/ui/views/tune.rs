@@ -358,10 +358,13 @@ fn convergence_ui(ui: &mut egui::Ui, tune: &mut AutoTune, pal: &Palette) {
     tune.drawn = Some([rect.min.x, rect.min.y, rect.max.x, rect.max.y]);
 }
 
-/// An axis of the scatter: a name and the value of an evaluation (`None`: not measured).
+/// What an axis of the scatter reads from an evaluation (`None`: not measured).
+type Measure = Box<dyn Fn(&Evaluation) -> Option<f64>>;
+
+/// An axis of the scatter: a name and the value of an evaluation.
 struct Axis {
     name: String,
-    value: Box<dyn Fn(&Evaluation) -> Option<f64>>,
+    value: Measure,
 }
 
 /// The axes to pick from: the score, the held-out score, peak F_y, cost of transport, speed
