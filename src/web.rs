@@ -392,7 +392,10 @@ impl WebHandle {
 
     /// Stops the auto-tune (Resume goes on).
     pub fn tune_stop(&self) {
-        self.change(|a| a.tuner.tune.stop());
+        self.change(|a| {
+            let now = a.tuner.now_s();
+            a.tuner.tune.stop(now)
+        });
     }
 
     /// Resumes a stopped auto-tune.

@@ -529,7 +529,10 @@ impl Tuner {
             JobKind::Map => self.map.worker_failed(generation, message),
             JobKind::Push => self.push.failed(generation, message),
             JobKind::Fixed => self.return_map.failed(generation, message),
-            JobKind::Tune => self.tune.failed(generation, message),
+            JobKind::Tune => {
+                let now = self.now_s();
+                self.tune.failed(generation, message, now)
+            }
         }
     }
 

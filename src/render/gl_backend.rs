@@ -12,6 +12,30 @@
 use super::{Callback, Vertex, GL_FRAGMENT_SHADER, GL_VERTEX_SHADER};
 use eframe::glow::{self, HasContext};
 
+/// Why the WebGL2 scene renderer cannot draw (the browser's own message inside).
+#[derive(Debug, thiserror::Error)]
+pub enum GlError {
+    /// WebGL2 refused to make an object (a lost context, or out of memory).
+    #[error("WebGL2 did not create a {what}: {message}")]
+    Create {
+        /// What: program, shader, vertex array, buffer.
+        what: &'static str,
+        /// The browser's message.
+        message: String,
+    },
+    /// A shader did not compile (its info log).
+    #[error("scene shader did not compile: {0}")]
+    Compile(String),
+    /// The program did not link (its info log).
+    #[error("scene program did not link: {0}")]
+    Link(String),
+}
+
+/// The error of a refused `create_*` call.
+fn create(what: &'static str) -> impl FnOnce(String) -> GlError {
+    move |message| GlError::Create { what, message }
+}
+
 struct LayerBuffers {
     vao: glow::VertexArray,
     vbo: glow::Buffer,
@@ -27,33 +51,27 @@ pub struct Resources {
 
 impl Resources {
     /// Compiles and links the program.
-    pub fn new(gl: &glow::Context) -> Result<Self, String> {
+    pub fn new(gl: &glow::Context) -> Result<Self, GlError> {
         // SAFETY: WebGL2 calls with handles created here (see the module doc).
         unsafe {
-            let program = gl.create_program()?;
+            let program = gl.create_program().map_err(create("program"))?;
             let mut shaders = Vec::new();
             for (kind, src) in [
                 (glow::VERTEX_SHADER, GL_VERTEX_SHADER),
                 (glow::FRAGMENT_SHADER, GL_FRAGMENT_SHADER),
             ] {
-                let s = gl.create_shader(kind)?;
+                let s = gl.create_shader(kind).map_err(create("shader"))?;
                 gl.shader_source(s, src);
                 gl.compile_shader(s);
                 if !gl.get_shader_compile_status(s) {
-                    return Err(format!(
-                        "scene shader did not compile: {}",
-                        gl.get_shader_info_log(s)
-                    ));
+                    return Err(GlError::Compile(gl.get_shader_info_log(s)));
                 }
                 gl.attach_shader(program, s);
                 shaders.push(s);
             }
             gl.link_program(program);
             if !gl.get_program_link_status(program) {
-                return Err(format!(
-                    "scene program did not link: {}",
-                    gl.get_program_info_log(program)
-                ));
+                return Err(GlError::Link(gl.get_program_info_log(program)));
             }
             for s in shaders {
                 gl.detach_shader(program, s);
@@ -66,12 +84,12 @@ impl Resources {
         }
     }
 
-    fn layer(&mut self, gl: &glow::Context, i: usize) -> Result<&mut LayerBuffers, String> {
+    fn layer(&mut self, gl: &glow::Context, i: usize) -> Result<&mut LayerBuffers, GlError> {
         while self.layers.len() <= i {
             // SAFETY: WebGL2 calls with handles created here (see the module doc).
             let l = unsafe {
-                let vao = gl.create_vertex_array()?;
-                let vbo = gl.create_buffer()?;
+                let vao = gl.create_vertex_array().map_err(create("vertex array"))?;
+                let vbo = gl.create_buffer().map_err(create("buffer"))?;
                 gl.bind_vertex_array(Some(vao));
                 gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
                 let stride = std::mem::size_of::<Vertex>() as i32;

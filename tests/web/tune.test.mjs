@@ -24,6 +24,8 @@ const BACKENDS = ['webgpu', 'webgl2'];
  * walk both cells (score 0.5): the search finds 0.75 (`biped tune` with this spec). */
 const START = 'v=1&preset=paper&kv=0.35';
 const SPEC = 'free=kv:0.3:2,h1:0.06:0.2;duration=2;budget=4;popsize=2;seed=3;objective=map=vdes=0.5,0.9';
+/** A longer search for Stop and Resume: three candidates a generation on three cells of 3-s walks. */
+const SPEC_STOP = 'free=kv:0.3:2,h1:0.06:0.2;duration=3;budget=6;popsize=3;seed=5;objective=map=vdes=0.5,0.7,0.9';
 /** The fragment of a link (what link() and best_link share). @param {string} l */
 const frag = (l) => l.slice(l.indexOf('#') + 1);
 
@@ -118,9 +120,21 @@ for (const backend of BACKENDS) {
         const link = await page.evaluate(() => window.biped.link());
         assert.match(await page.evaluate(() => window.biped.tune('free=nosuchkey;budget=4;objective=rough')), /nosuchkey/);
         assert.equal(await page.evaluate(() => window.biped.link()), link, 'a refused search leaves the run as it was');
-        assert.equal(await page.evaluate((s) => window.biped.tune(s), SPEC), '');
-        await waitFor(page, () => JSON.parse(window.biped.tune_state()).walks_done > 0, null, 'the first walks');
-        await page.evaluate(() => window.biped.tune_stop());
+        // Stop as soon as the first walk of the search is in (polled in the page: a generation of
+        // this search takes a fraction of a second in the workers).
+        const how = await page.evaluate((spec) => new Promise((resolve) => {
+          const why = window.biped.tune(spec);
+          if (why) resolve(why);
+          const iv = setInterval(() => {
+            const t = JSON.parse(window.biped.tune_state());
+            if (t.walks_done > 0 || t.done) {
+              window.biped.tune_stop();
+              clearInterval(iv);
+              resolve(t.done ? 'done before a stop' : 'stopped');
+            }
+          }, 1);
+        }), SPEC_STOP);
+        assert.equal(how, 'stopped');
         let t = await tuneState(page);
         assert.equal(t.running, false);
         assert.equal(t.paused, true);

@@ -38,6 +38,10 @@ pub struct AutoTune {
     refused: Vec<String>,
     started_s: f64,
     finished_s: Option<f64>,
+    /// When it was stopped (its clock stands while it is).
+    stopped_s: Option<f64>,
+    /// Seconds spent stopped before the last Resume.
+    stopped_total_s: f64,
     /// Show the current best as run A's ghost.
     pub show_best: bool,
     /// The best last pinned as A.
@@ -121,6 +125,8 @@ impl Default for AutoTune {
             refused: Vec::new(),
             started_s: 0.0,
             finished_s: None,
+            stopped_s: None,
+            stopped_total_s: 0.0,
             show_best: false,
             shown_best: None,
             scatter: (2, 0),
@@ -150,6 +156,8 @@ impl AutoTune {
         self.paused = false;
         self.started_s = now;
         self.finished_s = None;
+        self.stopped_s = None;
+        self.stopped_total_s = 0.0;
         self.shown_best = None;
         self.open = true;
         self.next(now);
@@ -201,7 +209,7 @@ impl AutoTune {
     pub fn tick(&mut self, now: f64) {
         for p in self.slot.poll(now) {
             if let super::Polled::Failed(_) = p {
-                self.stop();
+                self.stop(now);
             }
         }
         self.tell_if_complete(now);
@@ -238,11 +246,12 @@ impl AutoTune {
         self.next(now);
     }
 
-    /// Stops the search (Resume goes on from the generation it stopped in).
-    pub fn stop(&mut self) {
+    /// Stops the search at `now` (Resume goes on from the generation it stopped in).
+    pub fn stop(&mut self, now: f64) {
         if self.running() {
             self.slot.stop();
             self.paused = true;
+            self.stopped_s = Some(now);
         }
     }
 
@@ -253,6 +262,9 @@ impl AutoTune {
             return;
         }
         self.paused = false;
+        if let Some(at) = self.stopped_s.take() {
+            self.stopped_total_s += (now - at).max(0.0);
+        }
         self.candidates.clear();
         self.slot.clear();
         self.next(now);
@@ -298,9 +310,10 @@ impl AutoTune {
         (self.slot.done(), self.slot.total())
     }
 
-    /// Seconds the search has taken (its clock stops with it).
+    /// Seconds the search has taken: its clock stands while it is stopped and once it is done.
     pub fn took_s(&self, now: f64) -> f64 {
-        self.finished_s.unwrap_or(now) - self.started_s
+        let end = self.finished_s.or(self.stopped_s).unwrap_or(now);
+        (end - self.started_s - self.stopped_total_s).max(0.0)
     }
 
     /// Problems: a refused spec, failed scenarios or workers.
@@ -356,10 +369,11 @@ impl AutoTune {
         }
     }
 
-    /// A worker failed on the tune's job: a notice, and the search stops (Resume retries).
-    pub fn failed(&mut self, generation: u64, message: &str) {
+    /// A worker failed on the tune's job at `now`: a notice, and the search stops (Resume
+    /// retries).
+    pub fn failed(&mut self, generation: u64, message: &str, now: f64) {
         if self.slot.failed(generation, message) {
-            self.stop();
+            self.stop(now);
         }
     }
 }
@@ -430,9 +444,14 @@ mod tests {
         let runner = biped_core::jobs::Runner::new(r.spec.as_ref().unwrap()).unwrap();
         let row = serde_json::to_string(&runner.run(0).unwrap()).unwrap();
         t.add_row(r.generation, 0, &row, 0.1);
-        t.stop();
+        t.stop(0.15);
         assert!(!t.running() && t.paused());
+        assert_eq!(t.took_s(9.0), 0.15, "the clock stands while stopped");
         t.resume(0.2);
+        assert!(
+            (t.took_s(0.3) - 0.25).abs() < 1e-12,
+            "and goes on from where it stood"
+        );
         drive(&mut t);
         let mut cli = Search::new(&spec).unwrap();
         assert_eq!(t.result(), Some(cli.run(|_| {}).unwrap()));

@@ -81,7 +81,7 @@ fn apply(t: &mut Tuner, asked: Asked, now: f64) {
         }
     }
     if asked.stop {
-        t.tune.stop();
+        t.tune.stop(now);
     }
     if asked.resume {
         t.tune.resume(now);
