@@ -299,6 +299,97 @@ fn fault_a_sweep_killed_at_random_points_resumes_to_the_same_bytes() {
     }
 }
 
+/// A tune of a few generations (two-cell map, 2-s walks): about a second.
+const TUNE_SPEC: &str =
+    "free=kv:0.3:2,h1:0.06:0.2;duration=2;budget=12;popsize=3;seed=4;objective=map=vdes=0.5,0.9";
+
+fn tune_args(spec: &str, extra: &[&str]) -> Vec<String> {
+    let mut a: Vec<String> = ["tune", "--preset", "paper", "--spec", spec]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    a.extend(extra.iter().map(|s| s.to_string()));
+    a
+}
+
+#[test]
+fn fault_a_tune_killed_at_random_points_resumes_to_the_same_bytes() {
+    let (mut rng, seed) = Rng::new();
+    let reference = tmp("tune-ref");
+    let r = reference.to_str().unwrap();
+    let t0 = Instant::now();
+    let a = tune_args(TUNE_SPEC, &["--jobs", "2", "--out", r]);
+    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    let (code, _, err) = biped(&a);
+    assert_eq!(code, 0, "{err}");
+    let whole = t0.elapsed();
+    let out = tmp("tune-out");
+    let o = out.to_str().unwrap();
+    let mut kills = 0;
+    let mut first = true;
+    loop {
+        let mut extra = vec!["--jobs", "2", "--out", o];
+        if !first {
+            extra.push("--resume");
+        }
+        first = false;
+        let delay = Duration::from_millis(rng.below(whole.as_millis() as u64 / 2 + 1));
+        if run_or_kill(&tune_args(TUNE_SPEC, &extra), delay) {
+            break;
+        }
+        kills += 1;
+        if out.exists() {
+            assert_eq!(
+                files_of(&out),
+                files_of(&reference),
+                "seed {seed}: a killed tune left {o}"
+            );
+            break;
+        }
+        assert!(kills < 40, "seed {seed}: the tune never finished");
+    }
+    assert_eq!(
+        files_of(&out),
+        files_of(&reference),
+        "seed {seed}: resumed after {kills} kills"
+    );
+    assert_eq!(siblings(&out), Vec::<String>::new(), "seed {seed}");
+    assert!(
+        kills > 0,
+        "seed {seed}: never killed (the tune took {whole:?})"
+    );
+    // Resuming another search's journal is refused at the first evaluation that differs (the
+    // start is every seed's; the first generation is not).
+    let other = tmp("tune-other");
+    let partial = other.with_file_name(format!(
+        ".{}.partial",
+        other.file_name().unwrap().to_string_lossy()
+    ));
+    std::fs::create_dir_all(&partial).unwrap();
+    std::fs::copy(
+        reference.join("evaluations.jsonl"),
+        partial.join("evaluations.jsonl"),
+    )
+    .unwrap();
+    let spec5 = TUNE_SPEC.replace("seed=4", "seed=5");
+    let a = tune_args(
+        &spec5,
+        &["--jobs", "1", "--out", other.to_str().unwrap(), "--resume"],
+    );
+    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    let (code, _, err) = biped(&a);
+    assert_one_line_error(code, &err, "another spec or seed");
+    assert!(err.contains("evaluations.jsonl"), "{err}");
+    assert!(!other.exists(), "nothing written for a refused resume");
+    for d in [&reference, &out, &other] {
+        let _ = std::fs::remove_dir_all(d);
+        let _ = std::fs::remove_dir_all(d.with_file_name(format!(
+            ".{}.partial",
+            d.file_name().unwrap().to_string_lossy()
+        )));
+    }
+}
+
 #[test]
 fn fault_a_run_killed_over_an_earlier_one_leaves_the_old_or_the_new() {
     let (mut rng, seed) = Rng::new();

@@ -233,6 +233,14 @@ pub enum ShardProblem {
     /// A row that contradicts the sweep.
     #[error("{0}")]
     Row(RowError),
+    /// A journaled tune evaluation that is not the candidate the search asks for.
+    #[error("evaluation {found} where the search's candidate {expected} belongs (another spec or seed?)")]
+    OtherCandidate {
+        /// The journal's evaluation index.
+        found: usize,
+        /// The candidate's.
+        expected: usize,
+    },
     /// A row where another run belongs.
     #[error(
         "run {found} where run {expected} belongs (rows of shard {index}/{count} in run order)"

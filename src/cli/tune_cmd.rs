@@ -13,6 +13,8 @@
 //! `--jobs` and through the engine subcommands: evaluations are pure functions of their
 //! candidate, told in index order.
 
+use super::error::ShardProblem;
+use super::output::{Journal, Staged};
 use super::CliError;
 use crate::figures::{register_font, FONT};
 use biped_core::jobs::{tune_evaluations, tune_tasks};
@@ -39,9 +41,14 @@ pub struct TuneArgs {
     /// Worker threads (default: every core).
     #[arg(long)]
     jobs: Option<usize>,
-    /// Output directory (evaluations.jsonl, best.json, convergence.png).
+    /// Output directory (evaluations.jsonl, best.json, convergence.png): written whole at the
+    /// end, never half.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Continue a killed tune into the same --out (same spec): the evaluations it journaled
+    /// are kept, the rest walked; the files end as an uninterrupted tune's.
+    #[arg(long, requires = "out")]
+    resume: bool,
 }
 
 #[derive(clap::Subcommand, Debug)]
@@ -147,7 +154,7 @@ pub fn run(a: TuneArgs) -> Result<(), CliError> {
         Some(TuneSub::Ask(k)) => ask(k),
         Some(TuneSub::Eval(e)) => eval(e),
         Some(TuneSub::Tell(t)) => tell(t),
-        None => tune(&a.spec, a.jobs, a.out.as_deref()),
+        None => tune(&a.spec, a.jobs, a.out.as_deref(), a.resume),
     }
 }
 
@@ -246,16 +253,51 @@ fn evaluate_batch(
     tune_evaluations(problem, cs, &results)
 }
 
-/// The whole search in this process.
-fn tune(a: &SpecArgs, jobs: Option<usize>, out: Option<&Path>) -> Result<(), CliError> {
+/// The whole search in this process. With `--out` the files are staged (`output::Staged`):
+/// `evaluations.jsonl` is a journal appended generation by generation, and the directory
+/// appears whole at the end; a killed tune leaves the old directory (or none) and its staged
+/// work, which `--resume` continues: the journal's evaluations are told again in order (each
+/// checked against the candidate the search asks for), the rest are walked, and the files end
+/// byte-identical to an uninterrupted tune's.
+fn tune(
+    a: &SpecArgs,
+    jobs: Option<usize>,
+    out: Option<&Path>,
+    resume: bool,
+) -> Result<(), CliError> {
     let t0 = Instant::now();
     let spec = a.spec()?;
     let mut search = new_search(&spec)?;
     let problem = search.problem().map_err(|e| CliError::input("", e))?;
     let pool = super::thread_pool(jobs)?;
-    if let Some(d) = out {
-        std::fs::create_dir_all(d).map_err(|e| CliError::io("create", d, e))?;
-        write_atomic(d, EVALUATIONS, b"")?;
+    let mut staged = match out {
+        Some(d) if resume => Some(Staged::resume(d, "tune", TUNE_FILES)?.0),
+        Some(d) => Some(Staged::begin(d, "tune", TUNE_FILES)?),
+        None => None,
+    };
+    let mut journaled: Vec<Evaluation> = Vec::new();
+    let mut journal = match &staged {
+        Some(st) => {
+            let path = st.dir().join(EVALUATIONS);
+            Some(Journal::open(&path, |n, line| {
+                let e: Evaluation = serde_json::from_str(line).map_err(|source| {
+                    CliError::shard(
+                        &path,
+                        Some(n),
+                        ShardProblem::Unreadable {
+                            what: "a tune evaluation",
+                            source,
+                        },
+                    )
+                })?;
+                journaled.push(e);
+                Ok(())
+            })?)
+        }
+        None => None,
+    };
+    if let Some(st) = staged.as_mut() {
+        st.keep_on_failure();
     }
     let per_candidate = problem.objective.cases(Split::Train).len() as u64;
     let held = problem.objective.cases(Split::Heldout).len() as u64;
@@ -269,17 +311,38 @@ fn tune(a: &SpecArgs, jobs: Option<usize>, out: Option<&Path>) -> Result<(), Cli
         );
         pb
     });
+    let resumed = journaled.len();
     let mut all: Vec<Evaluation> = Vec::new();
     loop {
         let cs = search.ask().map_err(|e| CliError::input("", e))?;
         if cs.is_empty() {
             break;
         }
-        let evals = evaluate_batch(&pool, &problem, &cs, progress.as_ref());
-        search.tell(&evals).map_err(|e| CliError::input("", e))?;
-        if let Some(d) = out {
-            append_lines(d, &evals)?;
+        // What the journal already holds of this generation, then the rest walked.
+        let have = journaled.len().saturating_sub(all.len()).min(cs.len());
+        let mut evals: Vec<Evaluation> = journaled[all.len()..all.len() + have].to_vec();
+        for (k, (e, c)) in evals.iter().zip(&cs).enumerate() {
+            if e.index != c.index || e.link != c.link {
+                let path = staged.as_ref().map(|s| s.dir().join(EVALUATIONS));
+                return Err(CliError::shard(
+                    path.unwrap_or_default(),
+                    Some(all.len() + k + 1),
+                    ShardProblem::OtherCandidate {
+                        found: e.index,
+                        expected: c.index,
+                    },
+                ));
+            }
         }
+        let fresh = evaluate_batch(&pool, &problem, &cs[have..], progress.as_ref());
+        if let Some(j) = journal.as_mut() {
+            for e in &fresh {
+                j.append(&serde_json::to_string(e)?)?;
+            }
+            j.flush()?;
+        }
+        evals.extend(fresh);
+        search.tell(&evals).map_err(|e| CliError::input("", e))?;
         if let Some(pb) = &progress {
             let r = search.result();
             pb.set_message(format!("best {:.4}", r.best_score.unwrap_or(0.0)));
@@ -290,12 +353,18 @@ fn tune(a: &SpecArgs, jobs: Option<usize>, out: Option<&Path>) -> Result<(), Cli
         pb.finish_and_clear();
     }
     let mut files = Vec::new();
-    if let Some(d) = out {
-        files = finish(d, &search, &all)?;
+    if let (Some(st), Some(j)) = (staged, journal) {
+        j.finish()?;
+        finish(st.dir(), &search, &all)?;
+        files = TUNE_FILES.iter().map(|f| st.final_path(f)).collect();
+        st.commit()?;
     }
     let r = search.result();
-    print_result(&r, t0, out, files)
+    print_result(&r, t0, out, files, resume.then_some(resumed))
 }
+
+/// What a tune's `--out` holds.
+const TUNE_FILES: &[&str] = &[EVALUATIONS, "best.json", "convergence.png"];
 
 const EVALUATIONS: &str = "evaluations.jsonl";
 
@@ -304,10 +373,14 @@ fn print_result(
     t0: Instant,
     out: Option<&Path>,
     files: Vec<String>,
+    resumed: Option<usize>,
 ) -> Result<(), CliError> {
     let mut json = serde_json::to_value(r)?;
     if let Some(o) = json.as_object_mut() {
         o.insert("seconds".into(), t0.elapsed().as_secs_f64().into());
+        if let Some(n) = resumed {
+            o.insert("resumed_evaluations".into(), n.into());
+        }
         if let Some(d) = out {
             o.insert("out".into(), d.display().to_string().into());
             o.insert("files".into(), files.into());
@@ -584,5 +657,5 @@ fn tell(a: TellArgs) -> Result<(), CliError> {
         files = finish(&a.out, &search, &all)?;
         write_state(&a.state, &search)?;
     }
-    print_result(&search.result(), t0, Some(&a.out), files)
+    print_result(&search.result(), t0, Some(&a.out), files, None)
 }
