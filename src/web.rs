@@ -286,6 +286,12 @@ impl WebHandle {
         self.change(|a| a.tuner.view.shortcuts = on);
     }
 
+    /// Chooses the theme, `system`, `light` or `dark` (kept in this browser's storage; the next
+    /// frame is drawn in it whole); "" or why not.
+    pub fn theme(&self, name: &str) -> String {
+        self.answer(|a| a.tuner.set_theme_named(name))
+    }
+
     /// Open or close the parameter drawer (narrow layout) or panel (wide).
     pub fn params(&self, on: bool) {
         self.change(|a| a.tuner.view.show_params(on));

@@ -263,7 +263,20 @@ recording_bytes: number,
 /**
  * Where the torso's COM was drawn, CSS px.
  */
-torso_px: [number, number] | null, };
+torso_px: [number, number] | null, 
+/**
+ * The theme the last frame was drawn in: `light` or `dark`.
+ */
+theme: string, 
+/**
+ * The theme chosen (`biped.theme()`, the toolbar's Theme): `system`, `light` or `dark`.
+ */
+theme_choice: string, 
+/**
+ * The system's theme as the last frame saw it (`prefers-color-scheme` in the browser),
+ * `light` or `dark`; null where the system does not say (X11).
+ */
+system_theme: string | null, };
 
 export type MapCell = { 
 /**

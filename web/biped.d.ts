@@ -95,6 +95,8 @@ export interface Biped {
   help(on?: boolean): void;
   /** Show or hide the keyboard shortcut sheet. */
   shortcuts(on?: boolean): void;
+  /** The theme ('system', 'light', 'dark'; kept in this browser); "" or why not. */
+  theme(name: 'system' | 'light' | 'dark' | string): string;
   /** Show or hide the parameters (the drawer on narrow screens). */
   params(on?: boolean): void;
   /** Shows the run at time t (s); returns how long the seek took, ms. */

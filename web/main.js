@@ -110,6 +110,11 @@ window.biped = {
   help: (on = true) => call(undefined, (h) => h.help(Boolean(on))),
   /** Show (true) or hide (false) the keyboard shortcut sheet. */
   shortcuts: (on = true) => call(undefined, (h) => h.shortcuts(Boolean(on))),
+  /**
+   * The theme: 'system' (the browser's prefers-color-scheme), 'light' or 'dark', kept in this
+   * browser's storage; returns "" or why not. state().theme says which one is drawn.
+   */
+  theme: (name) => call('the app has not started', (h) => h.theme(String(name))),
   /** Show (true) or hide (false) the parameters (the drawer on narrow screens). */
   params: (on = true) => call(undefined, (h) => h.params(Boolean(on))),
   /** Shows the run at time t (s); returns how long the seek took, ms. */

@@ -194,6 +194,13 @@ pub struct State {
     pub recording_bytes: usize,
     /// Where the torso's COM was drawn, CSS px.
     pub torso_px: Option<[f32; 2]>,
+    /// The theme the last frame was drawn in: `light` or `dark`.
+    pub theme: String,
+    /// The theme chosen (`biped.theme()`, the toolbar's Theme): `system`, `light` or `dark`.
+    pub theme_choice: String,
+    /// The system's theme as the last frame saw it (`prefers-color-scheme` in the browser),
+    /// `light` or `dark`; null where the system does not say (X11).
+    pub system_theme: Option<String>,
 }
 
 impl State {
@@ -268,6 +275,9 @@ impl State {
             history_bytes: d.history_bytes(),
             recording_bytes: d.recording().bytes(),
             torso_px,
+            theme: t.view.shade.name().to_string(),
+            theme_choice: t.prefs.theme().name().to_string(),
+            system_theme: t.view.system_shade.map(|s| s.name().to_string()),
         }
     }
 }

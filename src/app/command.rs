@@ -2,6 +2,7 @@
 //! share, each with its label, tooltip, shortcut and effect in one place, so a button, its
 //! shortcut and the sheet that lists it cannot disagree.
 
+use super::session::view::ThemeChoice;
 use super::tuner::Tuner;
 use eframe::egui::{Key, Modifiers};
 
@@ -40,6 +41,8 @@ pub enum Command {
     ToggleMap,
     /// Open or close the push test.
     TogglePushTest,
+    /// The next theme: the system's, light, dark (kept across reloads).
+    CycleTheme,
 }
 
 /// A key that triggers a command.
@@ -90,6 +93,7 @@ impl Command {
         Command::TogglePushTest,
         Command::ToggleHelp,
         Command::ToggleShortcuts,
+        Command::CycleTheme,
         Command::CloseOverlays,
     ];
 
@@ -112,6 +116,7 @@ impl Command {
             Command::CloseOverlays => "close_overlays",
             Command::ToggleMap => "toggle_map",
             Command::TogglePushTest => "toggle_push_test",
+            Command::CycleTheme => "cycle_theme",
         }
     }
 
@@ -140,6 +145,11 @@ impl Command {
             Command::CloseOverlays => "Close",
             Command::ToggleMap => "Robustness map",
             Command::TogglePushTest => "Push test",
+            Command::CycleTheme => match t.prefs.theme() {
+                ThemeChoice::System => "◐ Theme: system",
+                ThemeChoice::Light => "☀ Theme: light",
+                ThemeChoice::Dark => "☾ Theme: dark",
+            },
         }
     }
 
@@ -162,6 +172,7 @@ impl Command {
             Command::CloseOverlays => "close help, sheet or drawer; leave a field",
             Command::ToggleMap => "the outcome over a grid of two parameters around this preset, computed in the background (its own window)",
             Command::TogglePushTest => "the largest push at the torso survived at each phase of a step (biped push-recovery), computed in the background (its own window)",
+            Command::CycleTheme => "the theme: the system's, light or dark, in turn (kept in this browser, or the desktop's preferences file)",
         }
     }
 
@@ -187,7 +198,8 @@ impl Command {
             Command::CopyLink
             | Command::DownloadCsv
             | Command::ToggleMap
-            | Command::TogglePushTest => &[],
+            | Command::TogglePushTest
+            | Command::CycleTheme => &[],
         }
     }
 
@@ -285,6 +297,10 @@ impl Command {
             Command::CloseOverlays => t.view.close_overlays(),
             Command::ToggleMap => t.map.open = !t.map.open,
             Command::TogglePushTest => t.push.open = !t.push.open,
+            Command::CycleTheme => {
+                let next = t.prefs.theme().next();
+                t.set_theme(next);
+            }
         }
     }
 }

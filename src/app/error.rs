@@ -63,6 +63,9 @@ pub enum AppError {
     /// The push test has no result for this phase yet.
     #[error("push test: no result for phase {0} yet")]
     NoPhase(usize),
+    /// A theme that is not one of the choices.
+    #[error("theme: '{0}' is not light, dark or system")]
+    Theme(String),
 }
 
 /// How a job kind is named in messages.

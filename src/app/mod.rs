@@ -40,14 +40,22 @@ impl TunerApp {
             Some((r, name)) => (Some(r), name),
             None => (None, "none".to_string()),
         };
-        ui::theme::apply(&cc.egui_ctx);
-        Self::with(
+        ui::install(&cc.egui_ctx);
+        let mut app = Self::with(
             UrlSync::new(Platform::default()),
             session::library::platform_store(),
             backend,
             backend_reason,
             renderer,
-        )
+        );
+        let store =
+            session::library::platform_store_for(session::prefs::STORE_KEY, "the preferences");
+        app.tuner.prefs = session::prefs::Prefs::new(store);
+        if let Some(e) = &app.tuner.prefs.load_error {
+            app.tuner.messages.warn(e.clone());
+        }
+        ui::theme::follow(&cc.egui_ctx, app.tuner.prefs.theme());
+        app
     }
 
     /// The app on an address bar and a library store of its own (the tests), drawing with
@@ -83,6 +91,8 @@ impl TunerApp {
         let t0 = Instant::now();
         let now_s = ui.input(|i| i.time);
         let dragging = self.screen.frame_ui(ui, &mut self.tuner);
+        // A theme chosen in this frame is drawn from the next one on, whole.
+        ui::theme::follow(ui.ctx(), self.tuner.prefs.theme());
         let t = &mut self.tuner;
         t.publish(now_s, dragging, t0.elapsed().as_secs_f64() * 1000.0);
         if t.wants_repaint(now_s) {
@@ -117,8 +127,15 @@ impl eframe::App for TunerApp {
         }
     }
 
-    fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
-        ui::theme::LIGHT.background.to_normalized_gamma_f32()
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        let theme = if visuals.dark_mode {
+            egui::Theme::Dark
+        } else {
+            egui::Theme::Light
+        };
+        ui::theme::for_theme(theme)
+            .background
+            .to_normalized_gamma_f32()
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -12,8 +12,9 @@ use super::session::export::CsvExport;
 use super::session::library::{Library, Store};
 use super::session::link_history::{self, UrlSync};
 use super::session::messages::Messages;
+use super::session::prefs::Prefs;
 use super::session::recording;
-use super::session::view::View;
+use super::session::view::{ThemeChoice, View};
 use biped_core::jobs::JobKind;
 use biped_core::preset::{
     builtin, comparison_fragment, fragment, map_part, parse_link, Notice, Preset, MAP_KEY,
@@ -61,6 +62,8 @@ pub struct Tuner {
     pub messages: Messages,
     /// What the window shows: plots, drawer, overlays.
     pub view: View,
+    /// The display preferences kept across reloads (the theme).
+    pub prefs: Prefs,
     /// The robustness map (its own window).
     pub map: Robustness,
     /// The push test (its own window).
@@ -130,6 +133,7 @@ impl Tuner {
             stats: FrameStats::default(),
             messages,
             view: View::default(),
+            prefs: Prefs::default(),
             map,
             push: PushTest::default(),
             return_map: ReturnMap::default(),
@@ -151,6 +155,22 @@ impl Tuner {
             t.url.replace(&applied);
         }
         t
+    }
+
+    /// Chooses the theme and keeps the choice across reloads (one that cannot be kept still
+    /// applies, and the status line says why it was not kept).
+    pub fn set_theme(&mut self, choice: ThemeChoice) {
+        if let Err(e) = self.prefs.set_theme(choice) {
+            self.messages.warn(format!("theme {}: {e}", choice.name()));
+        }
+    }
+
+    /// [`Self::set_theme`] by the choice's name (`system`, `light`, `dark`: the JS API); a name
+    /// that is none of them changes nothing.
+    pub fn set_theme_named(&mut self, name: &str) -> AppResult<()> {
+        let choice = ThemeChoice::by_name(name).ok_or_else(|| AppError::Theme(name.into()))?;
+        self.set_theme(choice);
+        Ok(())
     }
 
     // --- Links ----------------------------------------------------------------------------

@@ -184,29 +184,36 @@ impl Mesh {
     }
 }
 
-/// Colours of the scene.
-pub mod palette {
-    use eframe::egui::Color32;
+/// The colours of the scene and the phase plot, by what they show. The app's theme holds one
+/// for each of its themes and passes it in (this module knows no theme).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScenePalette {
     /// Ground fill.
-    pub const GROUND: Color32 = Color32::from_rgb(196, 180, 150);
-    /// Ground outline.
-    pub const GROUND_LINE: Color32 = Color32::from_rgb(110, 90, 60);
+    pub ground: Color32,
+    /// Ground outline and the distance ticks.
+    pub ground_line: Color32,
     /// Support leg.
-    pub const SUPPORT: Color32 = Color32::from_rgb(30, 100, 200);
+    pub support: Color32,
     /// Swing leg.
-    pub const SWING: Color32 = Color32::from_rgb(230, 120, 20);
+    pub swing: Color32,
     /// Torso.
-    pub const TORSO: Color32 = Color32::from_rgb(60, 60, 70);
+    pub torso: Color32,
     /// Joints.
-    pub const JOINT: Color32 = Color32::from_rgb(20, 20, 25);
+    pub joint: Color32,
+    /// The dot at the torso's centre of mass (on the torso).
+    pub com: Color32,
     /// Contact force while sticking.
-    pub const FORCE: Color32 = Color32::from_rgb(20, 160, 60);
+    pub force: Color32,
     /// Contact force while slipping.
-    pub const SLIP: Color32 = Color32::from_rgb(210, 30, 30);
-    /// Friction cone.
-    pub const CONE: Color32 = Color32::from_rgba_premultiplied(40, 120, 60, 150);
-    /// Desired swing path.
-    pub const PATH: Color32 = Color32::from_rgba_premultiplied(150, 30, 150, 200);
+    pub slip: Color32,
+    /// Friction cone (translucent).
+    pub cone: Color32,
+    /// Desired swing path (translucent).
+    pub path: Color32,
+    /// The phase plot's axes through zero.
+    pub axis: Color32,
+    /// The phase plot's newest point.
+    pub now: Color32,
 }
 
 /// What the scene shows.
@@ -231,12 +238,15 @@ pub struct SceneInput<'a> {
     pub plan: Option<(&'a SwingPlan, f64)>,
     /// Metres of arrow per newton.
     pub force_scale: f64,
+    /// Its colours.
+    pub palette: &'a ScenePalette,
 }
 
 /// Builds the walker scene into `mesh`; `half_width` is the visible half-width in metres.
 pub fn scene(mesh: &mut Mesh, s: &SceneInput, half_width: f64) {
     let m = s.model;
     let p = s.pose;
+    let pal = s.palette;
     let cx = mesh.center[0];
     // Ground: a filled band under the outline, then the outline.
     let mut outline = Vec::with_capacity(256);
@@ -247,10 +257,10 @@ pub fn scene(mesh: &mut Mesh, s: &SceneInput, half_width: f64) {
         let (a, b) = (w[0], w[1]);
         let ab = [a[0], bottom];
         let bb = [b[0], bottom];
-        mesh.triangle(a, ab, b, palette::GROUND);
-        mesh.triangle(b, ab, bb, palette::GROUND);
+        mesh.triangle(a, ab, b, pal.ground);
+        mesh.triangle(b, ab, bb, pal.ground);
     }
-    mesh.polyline(&outline, 2.0, palette::GROUND_LINE);
+    mesh.polyline(&outline, 2.0, pal.ground_line);
     // Distance ticks every 0.5 m.
     let start = ((cx - half_width) / 0.5).floor() as i64;
     let end = ((cx + half_width) / 0.5).ceil() as i64;
@@ -258,12 +268,7 @@ pub fn scene(mesh: &mut Mesh, s: &SceneInput, half_width: f64) {
         let x = k as f64 * 0.5;
         let y = s.terrain.height(x);
         let len = if k % 2 == 0 { 10.0 } else { 5.0 };
-        mesh.line(
-            [x, y],
-            [x, y - len * mesh.per_point],
-            1.5,
-            palette::GROUND_LINE,
-        );
+        mesh.line([x, y], [x, y - len * mesh.per_point], 1.5, pal.ground_line);
     }
     // Desired swing path of eqs. 14–15, placed under a hip at y_des above the support foot.
     if let Some((plan, y_des)) = s.plan {
@@ -276,7 +281,7 @@ pub fn scene(mesh: &mut Mesh, s: &SceneInput, half_width: f64) {
             let (d, _) = plan.eval(x);
             pts.push([foot[0] + x + d[0], foot[1] + y_des + d[1]]);
         }
-        mesh.dashed(&pts, 2.0, 6.0, 4.0, palette::PATH);
+        mesh.dashed(&pts, 2.0, 6.0, 4.0, pal.path);
     }
     // The walker: support leg, torso, swing leg, joints.
     let foot_st = p.base;
@@ -285,16 +290,16 @@ pub fn scene(mesh: &mut Mesh, s: &SceneInput, half_width: f64) {
     let top = p.point(&m.torso_top);
     let knee_sw = p.point(&m.knee_sw);
     let foot_sw = p.point(&m.foot_sw);
-    mesh.polyline(&[foot_sw, knee_sw, hip], 7.0, palette::SWING);
-    mesh.line(hip, top, 11.0, palette::TORSO);
-    mesh.polyline(&[foot_st, knee_st, hip], 7.0, palette::SUPPORT);
+    mesh.polyline(&[foot_sw, knee_sw, hip], 7.0, pal.swing);
+    mesh.line(hip, top, 11.0, pal.torso);
+    mesh.polyline(&[foot_st, knee_st, hip], 7.0, pal.support);
     for j in [knee_sw, knee_st] {
-        mesh.disc(j, 4.5, palette::JOINT);
+        mesh.disc(j, 4.5, pal.joint);
     }
-    mesh.disc(hip, 6.0, palette::JOINT);
-    mesh.disc(p.point(&m.torso_com), 3.0, Color32::WHITE);
-    mesh.disc(foot_st, 4.0, palette::SUPPORT);
-    mesh.disc(foot_sw, 4.0, palette::SWING);
+    mesh.disc(hip, 6.0, pal.joint);
+    mesh.disc(p.point(&m.torso_com), 3.0, pal.com);
+    mesh.disc(foot_st, 4.0, pal.support);
+    mesh.disc(foot_sw, 4.0, pal.swing);
     // Contact forces and friction cones.
     for (i, foot) in [foot_st, foot_sw].into_iter().enumerate() {
         let f = s.forces[i];
@@ -309,23 +314,20 @@ pub fn scene(mesh: &mut Mesh, s: &SceneInput, half_width: f64) {
                 foot[0] + len_n * (n[0] + sign * s.mu * t[0]),
                 foot[1] + len_n * (n[1] + sign * s.mu * t[1]),
             ];
-            mesh.line(foot, edge, 1.5, palette::CONE);
+            mesh.line(foot, edge, 1.5, pal.cone);
         }
         let tip = [
             foot[0] + f[0] * s.force_scale,
             foot[1] + f[1] * s.force_scale,
         ];
-        let color = if s.slipping[i] {
-            palette::SLIP
-        } else {
-            palette::FORCE
-        };
+        let color = if s.slipping[i] { pal.slip } else { pal.force };
         mesh.arrow(foot, tip, 3.0, 10.0, color);
     }
 }
 
 /// The phase plot of the hip's horizontal motion: `trail`, whose points `at` reads as (x_hip,
-/// ẋ_hip), oldest first, faded with age, in a viewport of `size` points showing `[x0, x1] × [v0, v1]`. The mesh must be
+/// ẋ_hip), oldest first, in `color` faded with age, in a viewport of `size` points showing
+/// `[x0, x1] × [v0, v1]`, with the axes and the newest point in `pal`'s colours. The mesh must be
 /// `Mesh::new([w/2, h/2], 1.0)`: its world units are the viewport's points.
 pub fn phase<T>(
     mesh: &mut Mesh,
@@ -334,11 +336,12 @@ pub fn phase<T>(
     bounds: [f64; 4],
     size: [f32; 2],
     color: Color32,
+    pal: &ScenePalette,
 ) {
     let [x0, x1, v0, v1] = bounds;
     let (w, h) = (size[0] as f64, size[1] as f64);
     let map = |p: [f64; 2]| [(p[0] - x0) / (x1 - x0) * w, (p[1] - v0) / (v1 - v0) * h];
-    let axis = Color32::from_gray(150);
+    let axis = pal.axis;
     // Axes through zero, where visible.
     if x0 < 0.0 && x1 > 0.0 {
         mesh.line(map([0.0, v0]), map([0.0, v1]), 1.0, axis);
@@ -372,6 +375,6 @@ pub fn phase<T>(
         last_drawn = i;
     }
     if let Some(last) = trail.last() {
-        mesh.disc(map(at(last)), 5.0, Color32::from_rgb(200, 30, 30));
+        mesh.disc(map(at(last)), 5.0, pal.now);
     }
 }

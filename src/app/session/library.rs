@@ -50,25 +50,30 @@ impl Store for Memory {
     }
 }
 
-/// The browser's `localStorage`.
+/// The browser's `localStorage`, under a key.
 #[cfg(target_arch = "wasm32")]
-pub struct Browser;
+pub struct Browser {
+    /// The storage key.
+    pub key: &'static str,
+    /// What is kept there, for messages ("the run library").
+    pub what: &'static str,
+}
 
 #[cfg(target_arch = "wasm32")]
 impl Store for Browser {
     fn load(&self) -> Option<String> {
         let s = web_sys::window()?.local_storage().ok()??;
-        s.get_item(STORE_KEY).ok()?
+        s.get_item(self.key).ok()?
     }
     fn save(&mut self, text: &str) -> AppResult<()> {
         let err = |m: String| AppError::Save {
-            name: "the run library".into(),
+            name: self.what.into(),
             message: m,
         };
         let s = web_sys::window()
             .and_then(|w| w.local_storage().ok().flatten())
             .ok_or_else(|| err("this browser gives the page no storage".into()))?;
-        s.set_item(STORE_KEY, text)
+        s.set_item(self.key, text)
             .map_err(|e| err(format!("the browser refused ({e:?}): is its storage full?")))
     }
 }
@@ -81,12 +86,17 @@ pub struct File(pub std::path::PathBuf);
 impl File {
     /// The desktop's library file, if there is a home folder.
     pub fn default_path() -> Option<std::path::PathBuf> {
+        Self::path_for(STORE_KEY)
+    }
+
+    /// The desktop's file for storage key `key`, if there is a home folder.
+    pub fn path_for(key: &str) -> Option<std::path::PathBuf> {
         let base = std::env::var_os("XDG_DATA_HOME")
             .map(std::path::PathBuf::from)
             .or_else(|| {
                 std::env::var_os("HOME").map(|h| std::path::Path::new(&h).join(".local/share"))
             })?;
-        Some(base.join("biped").join(format!("{STORE_KEY}.json")))
+        Some(base.join("biped").join(format!("{key}.json")))
     }
 }
 
@@ -107,15 +117,22 @@ impl Store for File {
     }
 }
 
-/// The store of this platform.
+/// The library's store on this platform.
 pub fn platform_store() -> Box<dyn Store> {
+    platform_store_for(STORE_KEY, "the run library")
+}
+
+/// The store of this platform under storage key `key` (the browser's storage, a file natively)
+/// for `what` is kept there (named in messages).
+pub fn platform_store_for(key: &'static str, what: &'static str) -> Box<dyn Store> {
     #[cfg(target_arch = "wasm32")]
     {
-        Box::new(Browser)
+        Box::new(Browser { key, what })
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
-        match File::default_path() {
+        let _ = what; // a file's error names the file
+        match File::path_for(key) {
             Some(p) => Box::new(File(p)),
             None => Box::new(Memory::default()),
         }

@@ -2,8 +2,8 @@
 //! ([`driver`], [`pinned`], [`pull`]), its plot buffers ([`plot_buffers`]), the recorded trace
 //! and its export ([`recording`], [`export`], [`download`]), the runs kept to compare with
 //! ([`library`]), the link in the address bar and
-//! undo over its entries ([`link_history`]), the status line's messages ([`messages`]) and what
-//! the window shows ([`view`]). Nothing here imports egui: the drawing is `ui`'s.
+//! undo over its entries ([`link_history`]), the status line's messages ([`messages`]), what
+//! the window shows ([`view`]) and the display preferences kept across reloads ([`prefs`]). Nothing here imports egui: the drawing is `ui`'s.
 
 pub mod download;
 pub mod driver;
@@ -13,6 +13,7 @@ pub mod link_history;
 pub mod messages;
 pub mod pinned;
 pub mod plot_buffers;
+pub mod prefs;
 pub mod pull;
 pub mod recording;
 pub mod view;

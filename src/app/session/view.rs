@@ -22,6 +22,68 @@ impl PlotView {
     }
 }
 
+/// A theme: the look the window is drawn in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Shade {
+    /// Dark text on light fills.
+    #[default]
+    Light,
+    /// Light text on dark fills.
+    Dark,
+}
+
+impl Shade {
+    /// Its name in the JS API (`state().theme`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Shade::Light => "light",
+            Shade::Dark => "dark",
+        }
+    }
+}
+
+/// Which theme the user wants: the system's (the browser's `prefers-color-scheme`, the desktop's
+/// setting) or one of them whatever the system says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ThemeChoice {
+    /// Follow the system.
+    #[default]
+    System,
+    /// Always light.
+    Light,
+    /// Always dark.
+    Dark,
+}
+
+impl ThemeChoice {
+    /// Every choice, in the order the toolbar's button steps through them.
+    pub const ALL: &'static [ThemeChoice] =
+        &[ThemeChoice::System, ThemeChoice::Light, ThemeChoice::Dark];
+
+    /// Its name in the JS API (`biped.theme(name)`) and in the stored preferences.
+    pub fn name(self) -> &'static str {
+        match self {
+            ThemeChoice::System => "system",
+            ThemeChoice::Light => "light",
+            ThemeChoice::Dark => "dark",
+        }
+    }
+
+    /// The choice of a name.
+    pub fn by_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|c| c.name() == name)
+    }
+
+    /// The next choice (the toolbar's button steps system → light → dark → system).
+    pub fn next(self) -> Self {
+        match self {
+            ThemeChoice::System => ThemeChoice::Light,
+            ThemeChoice::Light => ThemeChoice::Dark,
+            ThemeChoice::Dark => ThemeChoice::System,
+        }
+    }
+}
+
 /// What the window shows.
 pub struct View {
     /// The plot area is shown.
@@ -46,6 +108,10 @@ pub struct View {
     pub screen: [f32; 2],
     /// Bumped when the window size changes, so the plot area takes its share of the new size.
     pub plots_gen: u32,
+    /// The theme the last frame was drawn in.
+    pub shade: Shade,
+    /// The system's theme as the last frame saw it (`None`: the system does not say).
+    pub system_shade: Option<Shade>,
 }
 
 impl Default for View {
@@ -62,6 +128,8 @@ impl Default for View {
             plots_share: 0.56,
             screen: [0.0; 2],
             plots_gen: 0,
+            shade: Shade::Light,
+            system_shade: None,
         }
     }
 }

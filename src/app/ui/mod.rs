@@ -17,6 +17,11 @@ use crate::app::tuner::Tuner;
 use crate::render::Renderer;
 use eframe::egui;
 
+/// Sets up `ctx` for the tuner: both themes' styles ([`theme::apply`]).
+pub fn install(ctx: &egui::Context) {
+    theme::apply(ctx);
+}
+
 /// What the UI keeps between frames that is not the tuner's state.
 pub struct Screen {
     /// What the last frame drew, for the JS API and the tests.
@@ -57,6 +62,8 @@ impl Screen {
         if let Some(text) = t.clipboard.take() {
             ui.ctx().copy_text(text);
         }
+        t.view.shade = theme::shade(ui.ctx().theme());
+        t.view.system_shade = ui.ctx().system_theme().map(theme::shade);
         self.keyboard(ui, t);
         let changes = self.layout_ui(ui, t);
         t.driver.set_dragging(changes.dragging);

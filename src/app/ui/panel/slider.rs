@@ -282,7 +282,7 @@ fn paint(
             Stroke::new(1.0, v.weak_text_color()),
         );
     }
-    let paper = Color32::from_rgb(170, 40, 40);
+    let paper = crate::app::ui::theme::of(ui.ctx()).paper_mark;
     let px = x_of(marks.paper);
     let y = rail.bottom() + 1.5;
     painter.add(egui::Shape::convex_polygon(

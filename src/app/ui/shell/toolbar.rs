@@ -38,6 +38,20 @@ fn button_ui(ui: &mut egui::Ui, t: &mut Tuner, c: Command, width: Option<f32>) {
     }
 }
 
+/// The theme's button in a full toolbar: its symbol alone (◐ ☀ ☾), the label on hover, so the
+/// line keeps its width in every theme.
+fn theme_button_ui(ui: &mut egui::Ui, t: &mut Tuner) {
+    let c = Command::CycleTheme;
+    let label = c.label(t);
+    let symbol = label.split(' ').next().unwrap_or(label);
+    let r = ui.add(egui::Button::new(symbol).min_size(egui::vec2(24.0, 20.0)));
+    if r.on_hover_text(format!("{label}: {}", c.tooltip()))
+        .clicked()
+    {
+        c.apply(t);
+    }
+}
+
 /// Width from which every command has its own button, points.
 const FULL_W: f32 = 1240.0;
 
@@ -112,6 +126,7 @@ impl Screen {
             if full {
                 button_ui(ui, t, Command::ToggleShortcuts, None);
                 button_ui(ui, t, Command::ToggleHelp, None);
+                theme_button_ui(ui, t);
             } else {
                 more_menu_ui(
                     ui,
@@ -121,6 +136,7 @@ impl Screen {
                         Command::DownloadCsv,
                         Command::ToggleShortcuts,
                         Command::ToggleHelp,
+                        Command::CycleTheme,
                     ],
                 );
             }
@@ -174,6 +190,7 @@ impl Screen {
                     Command::TogglePushTest,
                     Command::ToggleShortcuts,
                     Command::ToggleHelp,
+                    Command::CycleTheme,
                 ],
             );
         });

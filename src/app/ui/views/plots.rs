@@ -9,7 +9,7 @@
 //! software rendering than egui's feathered polylines, and the same to look at.
 
 use super::super::report::PlotReport;
-use super::super::theme::{self, LIGHT};
+use super::super::theme::{self, Palette};
 use super::super::Screen;
 use super::ticks::{self, MIN_LABEL_PX, MIN_TIME_LABEL_PX};
 use crate::app::session::driver::Driver;
@@ -35,18 +35,6 @@ const MIN_PLOT_H: f32 = 60.0;
 const Y_AXIS_W: f32 = 64.0;
 /// Font of tick labels and legends.
 const SMALL: f32 = 11.0;
-
-const BLUE: Color32 = LIGHT.series[0];
-const RED: Color32 = LIGHT.reference;
-const GREY: Color32 = LIGHT.bound;
-const GRID: Color32 = LIGHT.grid;
-const ZERO: Color32 = LIGHT.zero;
-/// Colour of the compared run (A).
-const GHOST: Color32 = LIGHT.ghost;
-/// Colour of the push on the torso.
-const PUSH: Color32 = LIGHT.push;
-/// Colour of the line at the time being viewed.
-const CURSOR: Color32 = LIGHT.cursor;
 
 /// Bounds drawn on the plots.
 pub struct Limits {
@@ -168,9 +156,16 @@ pub struct Ghost<'a> {
     pub color: Color32,
 }
 
-/// The five plots over `span`, with the curves of every compared run in `ghosts`.
-fn defs<'a>(h: &'a History, ghosts: &[Ghost<'a>], lim: &Limits, span: Span) -> [Def<'a>; 5] {
-    let mut d = plain_defs(h, lim, span);
+/// The five plots over `span`, with the curves of every compared run in `ghosts`, in `pal`'s
+/// colours.
+fn defs<'a>(
+    h: &'a History,
+    ghosts: &[Ghost<'a>],
+    lim: &Limits,
+    span: Span,
+    pal: &Palette,
+) -> [Def<'a>; 5] {
+    let mut d = plain_defs(h, lim, span, pal);
     for g in ghosts.iter().rev() {
         for (def, (name, pick)) in d.iter_mut().zip(GHOSTED) {
             def.traces.insert(
@@ -185,13 +180,9 @@ fn defs<'a>(h: &'a History, ghosts: &[Ghost<'a>], lim: &Limits, span: Span) -> [
     d
 }
 
-fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span) -> [Def<'a>; 5] {
-    let tau_colors = [
-        LIGHT.series[0],
-        LIGHT.series[1],
-        LIGHT.series[2],
-        LIGHT.series[3],
-    ];
+fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span, pal: &Palette) -> [Def<'a>; 5] {
+    let tau_colors = pal.series;
+    let (blue, red, push_c) = (pal.series[0], pal.reference, pal.push);
     let tau_names = ["hip R", "knee R", "hip L", "knee L"];
     [
         Def {
@@ -199,7 +190,7 @@ fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span) -> [Def<'a>; 5] {
             y_label: "θtor (rad)",
             unit: "rad",
             min_span: 0.002,
-            traces: vec![solid("torso angle", &h.torso, BLUE, span)],
+            traces: vec![solid("torso angle", &h.torso, blue, span)],
             rules: vec![],
         },
         Def {
@@ -208,8 +199,8 @@ fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span) -> [Def<'a>; 5] {
             unit: "m",
             min_span: 0.01,
             traces: vec![
-                solid("hip height", &h.y_hip, BLUE, span),
-                steps("desired", &h.y_des, RED, span),
+                solid("hip height", &h.y_hip, blue, span),
+                steps("desired", &h.y_des, red, span),
             ],
             rules: vec![],
         },
@@ -219,8 +210,8 @@ fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span) -> [Def<'a>; 5] {
             unit: "N",
             min_span: 100.0,
             traces: vec![
-                solid("F_y support", &h.fy, BLUE, span),
-                solid("F_des (eq. 23)", &h.f_des, RED, span),
+                solid("F_y support", &h.fy, blue, span),
+                solid("F_des (eq. 23)", &h.f_des, red, span),
             ],
             rules: vec![
                 Rule {
@@ -240,18 +231,18 @@ fn plain_defs<'a>(h: &'a History, lim: &Limits, span: Span) -> [Def<'a>; 5] {
             min_span: 100.0,
             traces: {
                 let mut v = vec![
-                    solid("F_x support", &h.fx, BLUE, span),
+                    solid("F_x support", &h.fx, blue, span),
                     Trace {
                         style: Style::Thin,
-                        ..solid("±μ F_y", &h.fx_max, RED, span)
+                        ..solid("±μ F_y", &h.fx_max, red, span)
                     },
                     Trace {
                         style: Style::Thin,
-                        ..solid("", &h.fx_min, RED, span)
+                        ..solid("", &h.fx_min, red, span)
                     },
                 ];
                 // The push only where there is one in view: a zero line over F_x hides it.
-                let push = solid("push on the torso, x", &h.f_ext, PUSH, span);
+                let push = solid("push on the torso, x", &h.f_ext, push_c, span);
                 if push.pts.iter().any(|p| p.y != 0.0) {
                     v.push(push);
                 }
@@ -379,13 +370,14 @@ impl Screen {
         span: Span,
         lim: &Limits,
     ) {
+        let pal = theme::of(ui.ctx());
         let mut ghosts: Vec<Ghost> = t
             .driver
             .pinned()
             .map(|p| Ghost {
                 name: "A",
                 plots: &p.plots,
-                color: GHOST,
+                color: pal.ghost,
             })
             .into_iter()
             .collect();
@@ -393,10 +385,10 @@ impl Screen {
             ghosts.push(Ghost {
                 name: &t.library.entries()[i].name,
                 plots: &p.plots,
-                color: LIGHT.library[n % LIGHT.library.len()],
+                color: pal.library[n % pal.library.len()],
             });
         }
-        let defs = defs(t.driver.plots(), &ghosts, lim, span);
+        let defs = defs(t.driver.plots(), &ghosts, lim, span, pal);
         let follow = [span.t.0, span.t.1];
         let group = egui::Id::unique("time axis");
         let mut hover_t = None;
@@ -426,8 +418,9 @@ impl Screen {
                 (frame.left() - area.left()) as f64,
                 (area.bottom() - frame.bottom()) as f64,
             ];
-            let legend = self.legend(ui, &defs[index], frame);
-            self.draw_lines(&mut mesh, &defs[index], &view, &legend, area, span.cursor);
+            let legend = self.legend(ui, &defs[index], frame, pal);
+            let at = (area, span.cursor);
+            self.draw_lines(&mut mesh, &defs[index], &view, &legend, at, pal);
             legends.push((index, frame, view, legend, here));
         }
         if let Some(renderer) = &self.renderer {
@@ -569,36 +562,36 @@ impl Screen {
         def: &Def<'_>,
         view: &traces::View,
         legend: &Legend,
-        area: Rect,
-        cursor: Option<f64>,
+        (area, cursor): (Rect, Option<f64>),
+        pal: &Palette,
     ) {
         let ystep = ticks::step_for(view.y[0], view.y[1], view.size[1], MIN_LABEL_PX);
         for y in ticks::marks(view.y[0], view.y[1], ystep) {
-            let c = if y == 0.0 { ZERO } else { GRID };
+            let c = if y == 0.0 { pal.zero } else { pal.grid };
             traces::hline(mesh, view, y, 1.0, None, c);
         }
         let xstep = ticks::step_for(view.x[0], view.x[1], view.size[0], MIN_TIME_LABEL_PX);
         for x in ticks::marks(view.x[0], view.x[1], xstep) {
-            traces::vline(mesh, view, x, 1.0, GRID);
+            traces::vline(mesh, view, x, 1.0, pal.grid);
         }
         for r in &def.rules {
-            traces::hline(mesh, view, r.y, 1.0, Some((9.0, 6.0)), GREY);
+            traces::hline(mesh, view, r.y, 1.0, Some((9.0, 6.0)), pal.bound);
         }
         for tr in &def.traces {
             let w = if tr.style == Style::Thin { 1.0 } else { 1.5 };
             traces::trace(mesh, &tr.pts, |p| [p.x, p.y], view, w, tr.color);
         }
         if let Some(ht) = self.hover_time {
-            traces::vline(mesh, view, ht, 1.0, CURSOR);
+            traces::vline(mesh, view, ht, 1.0, pal.cursor);
         }
         if let Some(t) = cursor {
-            traces::vline(mesh, view, t, 1.5, CURSOR);
+            traces::vline(mesh, view, t, 1.5, pal.cursor);
         }
         // The legend's box and swatches, over the lines (points from the area's bottom-left).
         let local = |p: Pos2| [(p.x - area.left()) as f64, (area.bottom() - p.y) as f64];
         if legend.rect.is_positive() {
             let r = legend.rect;
-            mesh.rect(local(r.left_top()), local(r.right_bottom()), LIGHT.overlay);
+            mesh.rect(local(r.left_top()), local(r.right_bottom()), pal.overlay);
         }
         for (p, color, dashed) in &legend.swatches {
             let a = local(*p);
@@ -613,7 +606,7 @@ impl Screen {
 
     /// The plot's legend, one line at the top of its data area: its box and swatches go into
     /// the plot's mesh (drawn by our renderer over the lines), its text is egui's.
-    fn legend(&self, ui: &egui::Ui, def: &Def<'_>, frame: Rect) -> Legend {
+    fn legend(&self, ui: &egui::Ui, def: &Def<'_>, frame: Rect, pal: &Palette) -> Legend {
         let font = FontId::proportional(SMALL);
         let mut items: Vec<(String, Color32, bool)> = def
             .traces
@@ -625,7 +618,7 @@ impl Screen {
             def.rules
                 .iter()
                 .filter(|r| !r.name.is_empty())
-                .map(|r| (r.name.clone(), GREY, true)),
+                .map(|r| (r.name.clone(), pal.bound, true)),
         );
         let ink = ui.visuals().text_color();
         let mut legend = Legend {

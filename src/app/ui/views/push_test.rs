@@ -109,9 +109,14 @@ pub fn window_ui(ctx: &egui::Context, t: &mut Tuner) -> Option<egui::Rect> {
                 .filter_map(|i| results[2 * i + 1].map(|s| bar(i, s, -1.0)))
                 .collect();
             // The legend above the chart, not over the bars.
+            // The swatches in the bars' colours, the words in the text's (readable in both themes).
             ui.horizontal(|ui| {
-                ui.label(RichText::new("■ forward (up)").color(pal.forward));
-                ui.label(RichText::new("■ backward (down)").color(pal.backward));
+                ui.spacing_mut().item_spacing.x = 3.0;
+                ui.label(RichText::new("■").color(pal.forward));
+                ui.label("forward (up)");
+                ui.add_space(8.0);
+                ui.label(RichText::new("■").color(pal.backward));
+                ui.label("backward (down)");
             });
             // Room above the tallest bar and below the deepest, so a bar's hover text fits.
             let top = results

@@ -7,7 +7,7 @@ use super::super::Screen;
 use super::{compare, perturbation as perturb, return_map};
 use crate::app::tuner::Tuner;
 use crate::app::ui::theme;
-use crate::render::{self, geometry, geometry::palette, Layer};
+use crate::render::{self, geometry, Layer};
 use eframe::egui::{self, Color32, FontId, Pos2, Rect, RichText};
 use std::sync::Arc;
 
@@ -102,14 +102,15 @@ impl Screen {
     /// The legend strip over the scene, one line: as many entries as fit, the rest on hover.
     /// Returns its height.
     fn scene_legend_ui(&mut self, ui: &mut egui::Ui, col: Rect) -> f32 {
+        let sp = &theme::of(ui.ctx()).scene;
         let items: [(Color32, &str, bool); 7] = [
-            (palette::SUPPORT, "support leg", false),
-            (palette::SWING, "swing leg", false),
-            (palette::TORSO, "torso (dot: COM)", false),
-            (palette::FORCE, "contact force (sticking)", false),
-            (palette::SLIP, "slipping", false),
-            (palette::CONE, "friction cone", false),
-            (palette::PATH, "swing path, eqs. 14–15", true),
+            (sp.support, "support leg", false),
+            (sp.swing, "swing leg", false),
+            (sp.torso, "torso (dot: COM)", false),
+            (sp.force, "contact force (sticking)", false),
+            (sp.slip, "slipping", false),
+            (sp.cone, "friction cone", false),
+            (sp.path, "swing path, eqs. 14–15", true),
         ];
         let scale = format!(
             "arrows {} m per kN · ticks every 0.5 m",
@@ -222,6 +223,7 @@ impl Screen {
             mu: sim.contact.mu,
             plan: Some((w.ctrl.plan(), w.ctrl.params.y_des)),
             force_scale: FORCE_SCALE_M_PER_N,
+            palette: &pal.scene,
         };
         let half_width = 0.5 * size[0] as f64 * per_point;
         geometry::scene(&mut mesh, &input, half_width);
@@ -370,7 +372,15 @@ impl Screen {
         };
         let size = [plot.width(), plot.height()];
         let mut mesh = geometry::Mesh::new([0.5 * size[0] as f64, 0.5 * size[1] as f64], 1.0);
-        geometry::phase(&mut mesh, trail, |t| t.p, bounds, size, pal.info);
+        geometry::phase(
+            &mut mesh,
+            trail,
+            |t| t.p,
+            bounds,
+            size,
+            pal.info,
+            &pal.scene,
+        );
         let painter = ui.painter_at(rect);
         painter.rect_stroke(
             plot,
