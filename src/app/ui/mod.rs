@@ -4,6 +4,7 @@
 //! ([`theme`]) and what a frame drew ([`report`]). A [`Screen`] holds what only drawing needs;
 //! everything else is the [`Tuner`]'s, changed through its methods and commands.
 
+pub mod fonts;
 pub mod panel;
 pub mod report;
 pub mod shell;
@@ -11,15 +12,19 @@ pub mod theme;
 pub mod views;
 
 #[cfg(test)]
+mod drawn_tests;
+#[cfg(test)]
 mod layout_tests;
 
 use crate::app::tuner::Tuner;
 use crate::render::Renderer;
 use eframe::egui;
 
-/// Sets up `ctx` for the tuner: both themes' styles ([`theme::apply`]).
+/// Sets up `ctx` for the tuner: both themes' styles ([`theme::apply`]) and the fonts
+/// ([`fonts::install`]).
 pub fn install(ctx: &egui::Context) {
     theme::apply(ctx);
+    fonts::install(ctx);
 }
 
 /// What the UI keeps between frames that is not the tuner's state.
