@@ -41,6 +41,8 @@ pub enum Command {
     ToggleMap,
     /// Open or close the push test.
     TogglePushTest,
+    /// Open or close the auto-tune.
+    ToggleTune,
     /// The next theme: the system's, light, dark (kept across reloads).
     CycleTheme,
 }
@@ -91,6 +93,7 @@ impl Command {
         Command::ToggleParams,
         Command::ToggleMap,
         Command::TogglePushTest,
+        Command::ToggleTune,
         Command::ToggleHelp,
         Command::ToggleShortcuts,
         Command::CycleTheme,
@@ -116,6 +119,7 @@ impl Command {
             Command::CloseOverlays => "close_overlays",
             Command::ToggleMap => "toggle_map",
             Command::TogglePushTest => "toggle_push_test",
+            Command::ToggleTune => "toggle_tune",
             Command::CycleTheme => "cycle_theme",
         }
     }
@@ -145,6 +149,7 @@ impl Command {
             Command::CloseOverlays => "Close",
             Command::ToggleMap => "Robustness map",
             Command::TogglePushTest => "Push test",
+            Command::ToggleTune => "Auto-tune",
             Command::CycleTheme => match t.prefs.theme() {
                 ThemeChoice::System => "◐ Theme: system",
                 ThemeChoice::Light => "☀ Theme: light",
@@ -172,6 +177,7 @@ impl Command {
             Command::CloseOverlays => "close help, sheet or drawer; leave a field",
             Command::ToggleMap => "the outcome over a grid of two parameters around this preset, computed in the background (its own window)",
             Command::TogglePushTest => "the largest push at the torso survived at each phase of a step (biped push-recovery), computed in the background (its own window)",
+            Command::ToggleTune => "search the gains for an objective with CMA-ES (biped tune), computed in the background; adopt the best as the run (its own window)",
             Command::CycleTheme => "the theme: the system's, light or dark, in turn (kept in this browser, or the desktop's preferences file)",
         }
     }
@@ -199,6 +205,7 @@ impl Command {
             | Command::DownloadCsv
             | Command::ToggleMap
             | Command::TogglePushTest
+            | Command::ToggleTune
             | Command::CycleTheme => &[],
         }
     }
@@ -260,6 +267,7 @@ impl Command {
             Command::TogglePlots => Some(t.view.show_plots),
             Command::ToggleMap => Some(t.map.open),
             Command::TogglePushTest => Some(t.push.open),
+            Command::ToggleTune => Some(t.tune.open),
             Command::ToggleHelp => Some(t.view.help),
             Command::ToggleShortcuts => Some(t.view.shortcuts),
             _ => None,
@@ -297,6 +305,7 @@ impl Command {
             Command::CloseOverlays => t.view.close_overlays(),
             Command::ToggleMap => t.map.open = !t.map.open,
             Command::TogglePushTest => t.push.open = !t.push.open,
+            Command::ToggleTune => t.tune.open = !t.tune.open,
             Command::CycleTheme => {
                 let next = t.prefs.theme().next();
                 t.set_theme(next);

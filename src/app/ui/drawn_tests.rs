@@ -1,5 +1,5 @@
 //! What the UI draws, read back from egui's output (the text shapes of headless frames in many
-//! states: wide and narrow, help, the shortcut sheet, the map and push windows, a link's
+//! states: wide and narrow, help, the shortcut sheet, the map, push and auto-tune windows, a link's
 //! notices) and from its sources (every string literal of the app, every label, unit and
 //! description of the parameter registry and the presets, every command in every state — the
 //! tooltips and menus a frame does not show unless hovered or opened):
@@ -90,12 +90,13 @@ fn drawn(choice: ThemeChoice) -> (egui::Context, Vec<Run>) {
     let mut out = Vec::new();
     let wide = Vec2::new(1280.0, 800.0);
     let narrow = Vec2::new(390.0, 844.0);
-    let states: [State; 7] = [
+    let states: [State; 8] = [
         ("wide", wide, |_| {}),
         ("help", wide, |a| a.tuner.view.help = true),
         ("sheet", wide, |a| a.tuner.view.shortcuts = true),
         ("map window", wide, |a| a.tuner.map.open = true),
         ("push window", wide, |a| a.tuner.push.open = true),
+        ("tune window", wide, |a| a.tuner.tune.open = true),
         ("notices", wide, |a| {
             a.tuner.open_link("preset=paper&kv=nonsense&zz=1")
         }),

@@ -123,6 +123,7 @@ impl Screen {
             button_ui(ui, t, Command::TogglePlots, None);
             button_ui(ui, t, Command::ToggleMap, None);
             button_ui(ui, t, Command::TogglePushTest, None);
+            button_ui(ui, t, Command::ToggleTune, None);
             if full {
                 button_ui(ui, t, Command::ToggleShortcuts, None);
                 button_ui(ui, t, Command::ToggleHelp, None);
@@ -188,6 +189,7 @@ impl Screen {
                     Command::TogglePlots,
                     Command::ToggleMap,
                     Command::TogglePushTest,
+                    Command::ToggleTune,
                     Command::ToggleShortcuts,
                     Command::ToggleHelp,
                     Command::CycleTheme,
