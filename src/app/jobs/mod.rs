@@ -221,6 +221,10 @@ impl<R: DeserializeOwned> Slot<R> {
     /// Returns what came of the current job (its owner decides whether it goes on after a
     /// failure).
     pub fn poll(&mut self, now: f64) -> Vec<Polled> {
+        // The page's rows come through `job_row`: nothing to poll there.
+        #[cfg(target_arch = "wasm32")]
+        let out = Vec::new();
+        #[cfg(not(target_arch = "wasm32"))]
         let mut out = Vec::new();
         #[cfg(not(target_arch = "wasm32"))]
         {
