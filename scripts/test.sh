@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the project: formatting, lints, native unit and behaviour tests (release
 # mode: the reproduction tests simulate many 20-s walks), the WASM build, its size budget and a
-# wasm32 clippy pass, its Node.js smoke test, and the browser tests in headless Chromium; the
-# Python package with pytest (scripts/test-python.sh).
+# wasm32 clippy pass, its Node.js smoke test, the desktop tuner under Xvfb, and the browser tests
+# in headless Chromium; the Python package with pytest (scripts/test-python.sh).
 # Installs what a fresh machine lacks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +31,9 @@ scripts/test-python.sh
 step "web: setup (WASM toolchain, npm packages, Chromium; quiet when present)"
 scripts/setup.sh
 
+step "desktop: the native tuner under Xvfb on lavapipe for 5 s: its screenshot, layout() report and a quiet stderr (artifacts/desktop/)"
+scripts/desktop-smoke.sh
+
 step "web: native CLI (reference hashes and trace.csv)"
 cargo build --release --locked --bin biped
 
@@ -58,6 +61,9 @@ step "web: browser tests (headless Chromium: WebGPU, WebGL2, error pages)"
 
 step "web: the tuning loop: edits, drags, A/B windows, layout, banners, run library, renderer (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 loop.test.mjs)
+
+step "web: themes: the system's dark or light, whole; the chosen theme kept across reloads (WebGPU, WebGL2; 1280x800, 390x844)"
+(cd tests/web && node --test --test-concurrency=1 theme.test.mjs)
 
 step "web: robustness map in Web Workers (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 map.test.mjs)

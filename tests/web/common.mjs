@@ -299,10 +299,11 @@ export function changedPixels(a, b, rect) {
  * @param {import('playwright-core').Browser} browser
  * @param {string} serverUrl
  * @param {string} [hash]
- * @param {{viewport?: {width: number, height: number}, scale?: number, route?: (c: import('playwright-core').BrowserContext) => Promise<unknown>}} [options]
+ * COLOR_SCHEME is the page's `prefers-color-scheme` (Playwright's default: light).
+ * @param {{viewport?: {width: number, height: number}, scale?: number, colorScheme?: 'light' | 'dark', route?: (c: import('playwright-core').BrowserContext) => Promise<unknown>}} [options]
  */
-export async function openApp(browser, serverUrl, hash = '', { viewport = { width: 1280, height: 800 }, scale = 1, route = undefined } = {}) {
-  const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
+export async function openApp(browser, serverUrl, hash = '', { viewport = { width: 1280, height: 800 }, scale = 1, colorScheme = 'light', route = undefined } = {}) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: scale, colorScheme, acceptDownloads: true });
   if (route) await route(context);
   const page = await context.newPage();
   const errors = [];
