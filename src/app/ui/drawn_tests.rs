@@ -313,3 +313,67 @@ fn every_text_drawn_in_a_theme_is_that_theme_s_and_readable() {
         assert!(bad.is_empty(), "{}", bad.join("\n"));
     }
 }
+
+/// Where the texts of `shape` are drawn.
+fn text_rects(shape: &egui::Shape, out: &mut Vec<(Rect, String)>) {
+    match shape {
+        egui::Shape::Vec(v) => v.iter().for_each(|s| text_rects(s, out)),
+        egui::Shape::Text(t) => {
+            let r = t.galley.rect.translate(t.pos.to_vec2());
+            out.push((r, t.galley.job.text.clone()));
+        }
+        _ => {}
+    }
+}
+
+/// The toolbar keeps to its line at every width: no button (the theme's, the last, included) is
+/// pushed past the window's right edge, where it could not be clicked.
+#[test]
+fn the_toolbar_fits_the_window_at_every_width() {
+    // Each side of the narrow layout (700), of the windows' buttons (950) and of the full line
+    // (1300; less the panel's margins).
+    let widths = [
+        390.0, 699.0, 700.0, 949.0, 966.0, 1000.0, 1280.0, 1315.0, 1316.0, 1920.0,
+    ];
+    for w in widths {
+        let ctx = egui::Context::default();
+        super::install(&ctx);
+        let mut a = app();
+        let size = Vec2::new(w, 800.0);
+        let mut shapes = Vec::new();
+        for i in 0..4 {
+            let input = egui::RawInput {
+                screen_rect: Some(Rect::from_min_size(Pos2::ZERO, size)),
+                time: Some(i as f64 / 30.0),
+                ..Default::default()
+            };
+            let output = ctx.run_ui(input, |ui| a.run_frame(ui));
+            shapes = output.shapes;
+        }
+        let bar = a.screen.report.regions["toolbar"];
+        let mut texts = Vec::new();
+        for s in &shapes {
+            text_rects(&s.shape, &mut texts);
+        }
+        let ours: Vec<_> = texts
+            .iter()
+            .filter(|(r, _)| bar.contains(r.center()))
+            .collect();
+        assert!(ours.len() >= 5, "{w}: {} texts in the toolbar", ours.len());
+        for (r, text) in ours {
+            assert!(
+                r.right() <= w + 0.5,
+                "{w} pt: {text:?} in the toolbar ends at {} pt, past the window",
+                r.right()
+            );
+        }
+        let theme = texts
+            .iter()
+            .any(|(_, t)| ["◐", "☀", "☾"].contains(&t.as_str()));
+        let menu = texts.iter().any(|(_, t)| t == "⋯");
+        assert!(
+            theme || menu,
+            "{w} pt: neither the theme's button nor the ⋯ menu"
+        );
+    }
+}

@@ -53,7 +53,11 @@ fn theme_button_ui(ui: &mut egui::Ui, t: &mut Tuner) {
 }
 
 /// Width from which every command has its own button, points.
-const FULL_W: f32 = 1240.0;
+const FULL_W: f32 = 1300.0;
+
+/// Width from which the windows' toggles (plots, map, push test, auto-tune) have their own
+/// buttons, points; below it they join the ⋯ menu.
+const WINDOWS_W: f32 = 950.0;
 
 /// The ⋯ menu of `commands` (a toggle that is on is ticked).
 fn more_menu_ui(ui: &mut egui::Ui, t: &mut Tuner, commands: &[Command]) {
@@ -91,6 +95,7 @@ impl Screen {
         }
         // Below this width the rarer commands go into the ⋯ menu: the toolbar never wraps.
         let full = ui.available_width() >= FULL_W;
+        let windows = ui.available_width() >= WINDOWS_W;
         ui.horizontal(|ui| {
             if full {
                 ui.strong("Compliant biped");
@@ -120,26 +125,32 @@ impl Screen {
                 button_ui(ui, t, Command::CopyLink, None);
                 button_ui(ui, t, Command::DownloadCsv, None);
             }
-            button_ui(ui, t, Command::TogglePlots, None);
-            button_ui(ui, t, Command::ToggleMap, None);
-            button_ui(ui, t, Command::TogglePushTest, None);
-            button_ui(ui, t, Command::ToggleTune, None);
+            const WINDOWS: [Command; 4] = [
+                Command::TogglePlots,
+                Command::ToggleMap,
+                Command::TogglePushTest,
+                Command::ToggleTune,
+            ];
+            if windows {
+                for c in WINDOWS {
+                    button_ui(ui, t, c, None);
+                }
+            }
             if full {
                 button_ui(ui, t, Command::ToggleShortcuts, None);
                 button_ui(ui, t, Command::ToggleHelp, None);
                 theme_button_ui(ui, t);
             } else {
-                more_menu_ui(
-                    ui,
-                    t,
-                    &[
-                        Command::CopyLink,
-                        Command::DownloadCsv,
-                        Command::ToggleShortcuts,
-                        Command::ToggleHelp,
-                        Command::CycleTheme,
-                    ],
-                );
+                let mut more = vec![Command::CopyLink, Command::DownloadCsv];
+                if !windows {
+                    more.extend(WINDOWS);
+                }
+                more.extend([
+                    Command::ToggleShortcuts,
+                    Command::ToggleHelp,
+                    Command::CycleTheme,
+                ]);
+                more_menu_ui(ui, t, &more);
             }
         });
     }
