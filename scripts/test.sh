@@ -10,6 +10,27 @@ source scripts/env.sh
 
 step() { printf '\n==> %s\n' "$*"; }
 
+# Variables the tests read that would narrow what runs (BIPED_PRESET_CASES=0 runs no random
+# preset, BIPED_BACKENDS=webgl2 drops WebGPU), change which cases run (BIPED_PRESET_SEED), or
+# point the tests at another build than the one this script makes (BIPED_BIN, BIPED_DIST,
+# BIPED_NODE_PKG, WEB_BUILD_BIN), or rewrite what a test checks (BIPED_UPDATE_DTS regenerates
+# web/biped-types.d.ts instead of comparing it): a run with any of them set is not the whole
+# suite, so it is refused. To run a part alone with them, run that part's command
+# (docs/testing.md).
+for v in BIPED_PRESET_CASES BIPED_PRESET_SEED BIPED_BACKENDS BIPED_BIN BIPED_DIST BIPED_NODE_PKG WEB_BUILD_BIN BIPED_UPDATE_DTS; do
+  if [ -n "${!v:-}" ]; then
+    echo "scripts/test.sh: $v is set (${!v}); a full run must not narrow, redirect or rewrite what the tests check: unset it (docs/testing.md runs a part alone)" >&2
+    exit 2
+  fi
+done
+# Set by a cluster or a shell, never meant for the tests: a Slurm array task's or a Kubernetes
+# Indexed Job's index would make `biped sweep` in the CLI tests run one shard, PROPTEST_* would
+# change the property tests' runner, PYTEST_ADDOPTS which Python tests run. Cleared.
+for v in $(compgen -e | grep -E '^(SLURM_ARRAY_TASK_(ID|COUNT|MIN|MAX|STEP)|JOB_COMPLETION_INDEX|PROPTEST_.*|PYTEST_ADDOPTS)$' || true); do
+  echo "scripts/test.sh: clearing $v"
+  unset "$v"
+done
+
 step "format"
 cargo fmt --all -- --check
 
@@ -70,3 +91,9 @@ step "web: robustness map in Web Workers (WebGPU, WebGL2)"
 
 step "web: push test and live return map (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 analysis.test.mjs)
+
+step "web: auto-tune in the page: a search in the workers, the CLI's evaluations, Adopt, Stop/Resume (WebGPU, WebGL2)"
+(cd tests/web && node --test --test-concurrency=1 tune.test.mjs)
+
+step "web: Record: a WebM video of the canvas (WebGPU, WebGL2)"
+(cd tests/web && node --test --test-concurrency=1 record.test.mjs)

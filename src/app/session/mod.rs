@@ -2,8 +2,9 @@
 //! ([`driver`], [`pinned`], [`pull`]), its plot buffers ([`plot_buffers`]), the recorded trace
 //! and its export ([`recording`], [`export`], [`download`]), the runs kept to compare with
 //! ([`library`]), the link in the address bar and
-//! undo over its entries ([`link_history`]), the status line's messages ([`messages`]), what
-//! the window shows ([`view`]) and the display preferences kept across reloads ([`prefs`]). Nothing here imports egui: the drawing is `ui`'s.
+//! undo over its entries ([`link_history`]), the status line's messages ([`messages`]), the
+//! wish for a video recording ([`video`]), what the window shows ([`view`]) and the display
+//! preferences kept across reloads ([`prefs`]). Nothing here imports egui: the drawing is `ui`'s.
 
 pub mod download;
 pub mod driver;
@@ -16,4 +17,5 @@ pub mod plot_buffers;
 pub mod prefs;
 pub mod pull;
 pub mod recording;
+pub mod video;
 pub mod view;

@@ -331,9 +331,9 @@ fn text_rects(shape: &egui::Shape, out: &mut Vec<(Rect, String)>) {
 #[test]
 fn the_toolbar_fits_the_window_at_every_width() {
     // Each side of the narrow layout (700), of the windows' buttons (950) and of the full line
-    // (1300; less the panel's margins).
+    // (1380; less the panel's margins).
     let widths = [
-        390.0, 699.0, 700.0, 949.0, 966.0, 1000.0, 1280.0, 1315.0, 1316.0, 1920.0,
+        390.0, 699.0, 700.0, 949.0, 966.0, 1000.0, 1280.0, 1395.0, 1396.0, 1400.0, 1920.0,
     ];
     for w in widths {
         let ctx = egui::Context::default();

@@ -53,7 +53,7 @@ fn theme_button_ui(ui: &mut egui::Ui, t: &mut Tuner) {
 }
 
 /// Width from which every command has its own button, points.
-const FULL_W: f32 = 1300.0;
+const FULL_W: f32 = 1380.0;
 
 /// Width from which the windows' toggles (plots, map, push test, auto-tune) have their own
 /// buttons, points; below it they join the ⋯ menu.
@@ -124,6 +124,7 @@ impl Screen {
             if full {
                 button_ui(ui, t, Command::CopyLink, None);
                 button_ui(ui, t, Command::DownloadCsv, None);
+                button_ui(ui, t, Command::ToggleRecord, Some(72.0));
             }
             const WINDOWS: [Command; 4] = [
                 Command::TogglePlots,
@@ -141,7 +142,11 @@ impl Screen {
                 button_ui(ui, t, Command::ToggleHelp, None);
                 theme_button_ui(ui, t);
             } else {
-                let mut more = vec![Command::CopyLink, Command::DownloadCsv];
+                let mut more = vec![
+                    Command::CopyLink,
+                    Command::DownloadCsv,
+                    Command::ToggleRecord,
+                ];
                 if !windows {
                     more.extend(WINDOWS);
                 }
@@ -197,6 +202,7 @@ impl Screen {
                 &[
                     Command::CopyLink,
                     Command::DownloadCsv,
+                    Command::ToggleRecord,
                     Command::TogglePlots,
                     Command::ToggleMap,
                     Command::TogglePushTest,
