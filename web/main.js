@@ -386,7 +386,7 @@ async function chooseRenderer() {
 }
 
 async function main() {
-  const canvas = $('biped-canvas');
+  const canvas = /** @type {HTMLCanvasElement} */ ($('biped-canvas'));
   let glue;
   try {
     glue = await import(GLUE);
