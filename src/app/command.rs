@@ -2,6 +2,7 @@
 //! share, each with its label, tooltip, shortcut and effect in one place, so a button, its
 //! shortcut and the sheet that lists it cannot disagree.
 
+use super::session::view::ThemeChoice;
 use super::tuner::Tuner;
 use eframe::egui::{Key, Modifiers};
 
@@ -44,6 +45,8 @@ pub enum Command {
     ToggleTune,
     /// Start or stop a video recording of the window (WebM, in the browser).
     ToggleRecord,
+    /// The next theme: the system's, light, dark (kept across reloads).
+    CycleTheme,
 }
 
 /// A key that triggers a command.
@@ -96,6 +99,7 @@ impl Command {
         Command::ToggleRecord,
         Command::ToggleHelp,
         Command::ToggleShortcuts,
+        Command::CycleTheme,
         Command::CloseOverlays,
     ];
 
@@ -120,6 +124,7 @@ impl Command {
             Command::TogglePushTest => "toggle_push_test",
             Command::ToggleTune => "toggle_tune",
             Command::ToggleRecord => "toggle_record",
+            Command::CycleTheme => "cycle_theme",
         }
     }
 
@@ -151,6 +156,11 @@ impl Command {
             Command::ToggleTune => "Auto-tune",
             Command::ToggleRecord if t.video.wanted => "Stop rec.",
             Command::ToggleRecord => "Record",
+            Command::CycleTheme => match t.prefs.theme() {
+                ThemeChoice::System => "◐ Theme: system",
+                ThemeChoice::Light => "☀ Theme: light",
+                ThemeChoice::Dark => "☾ Theme: dark",
+            },
         }
     }
 
@@ -175,6 +185,7 @@ impl Command {
             Command::TogglePushTest => "the largest push at the torso survived at each phase of a step (biped push-recovery), computed in the background (its own window)",
             Command::ToggleTune => "search the gains for an objective with CMA-ES (biped tune), computed in the background; adopt the best as the run (its own window)",
             Command::ToggleRecord => "record a WebM video of the window as drawn (the walker, its forces and the plots); stop to save the file",
+            Command::CycleTheme => "the theme: the system's, light or dark, in turn (kept in this browser, or the desktop's preferences file)",
         }
     }
 
@@ -202,7 +213,8 @@ impl Command {
             | Command::ToggleMap
             | Command::TogglePushTest
             | Command::ToggleTune
-            | Command::ToggleRecord => &[],
+            | Command::ToggleRecord
+            | Command::CycleTheme => &[],
         }
     }
 
@@ -304,6 +316,10 @@ impl Command {
             Command::TogglePushTest => t.push.open = !t.push.open,
             Command::ToggleTune => t.tune.open = !t.tune.open,
             Command::ToggleRecord => t.video.toggle(&mut t.messages),
+            Command::CycleTheme => {
+                let next = t.prefs.theme().next();
+                t.set_theme(next);
+            }
         }
     }
 }

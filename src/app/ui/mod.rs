@@ -4,6 +4,7 @@
 //! ([`theme`]) and what a frame drew ([`report`]). A [`Screen`] holds what only drawing needs;
 //! everything else is the [`Tuner`]'s, changed through its methods and commands.
 
+pub mod fonts;
 pub mod panel;
 pub mod report;
 pub mod shell;
@@ -11,11 +12,20 @@ pub mod theme;
 pub mod views;
 
 #[cfg(test)]
+mod drawn_tests;
+#[cfg(test)]
 mod layout_tests;
 
 use crate::app::tuner::Tuner;
 use crate::render::Renderer;
 use eframe::egui;
+
+/// Sets up `ctx` for the tuner: both themes' styles ([`theme::apply`]) and the fonts
+/// ([`fonts::install`]).
+pub fn install(ctx: &egui::Context) {
+    theme::apply(ctx);
+    fonts::install(ctx);
+}
 
 /// What the UI keeps between frames that is not the tuner's state.
 pub struct Screen {
@@ -57,6 +67,8 @@ impl Screen {
         if let Some(text) = t.clipboard.take() {
             ui.ctx().copy_text(text);
         }
+        t.view.shade = theme::shade(ui.ctx().theme());
+        t.view.system_shade = ui.ctx().system_theme().map(theme::shade);
         self.keyboard(ui, t);
         let changes = self.layout_ui(ui, t);
         t.driver.set_dragging(changes.dragging);

@@ -38,8 +38,26 @@ fn button_ui(ui: &mut egui::Ui, t: &mut Tuner, c: Command, width: Option<f32>) {
     }
 }
 
+/// The theme's button in a full toolbar: its symbol alone (◐ ☀ ☾), the label on hover, so the
+/// line keeps its width in every theme.
+fn theme_button_ui(ui: &mut egui::Ui, t: &mut Tuner) {
+    let c = Command::CycleTheme;
+    let label = c.label(t);
+    let symbol = label.split(' ').next().unwrap_or(label);
+    let r = ui.add(egui::Button::new(symbol).min_size(egui::vec2(24.0, 20.0)));
+    if r.on_hover_text(format!("{label}: {}", c.tooltip()))
+        .clicked()
+    {
+        c.apply(t);
+    }
+}
+
 /// Width from which every command has its own button, points.
-const FULL_W: f32 = 1240.0;
+const FULL_W: f32 = 1380.0;
+
+/// Width from which the windows' toggles (plots, map, push test, auto-tune) have their own
+/// buttons, points; below it they join the ⋯ menu.
+const WINDOWS_W: f32 = 950.0;
 
 /// The ⋯ menu of `commands` (a toggle that is on is ticked).
 fn more_menu_ui(ui: &mut egui::Ui, t: &mut Tuner, commands: &[Command]) {
@@ -77,6 +95,7 @@ impl Screen {
         }
         // Below this width the rarer commands go into the ⋯ menu: the toolbar never wraps.
         let full = ui.available_width() >= FULL_W;
+        let windows = ui.available_width() >= WINDOWS_W;
         ui.horizontal(|ui| {
             if full {
                 ui.strong("Compliant biped");
@@ -107,25 +126,36 @@ impl Screen {
                 button_ui(ui, t, Command::DownloadCsv, None);
                 button_ui(ui, t, Command::ToggleRecord, Some(72.0));
             }
-            button_ui(ui, t, Command::TogglePlots, None);
-            button_ui(ui, t, Command::ToggleMap, None);
-            button_ui(ui, t, Command::TogglePushTest, None);
-            button_ui(ui, t, Command::ToggleTune, None);
+            const WINDOWS: [Command; 4] = [
+                Command::TogglePlots,
+                Command::ToggleMap,
+                Command::TogglePushTest,
+                Command::ToggleTune,
+            ];
+            if windows {
+                for c in WINDOWS {
+                    button_ui(ui, t, c, None);
+                }
+            }
             if full {
                 button_ui(ui, t, Command::ToggleShortcuts, None);
                 button_ui(ui, t, Command::ToggleHelp, None);
+                theme_button_ui(ui, t);
             } else {
-                more_menu_ui(
-                    ui,
-                    t,
-                    &[
-                        Command::CopyLink,
-                        Command::DownloadCsv,
-                        Command::ToggleRecord,
-                        Command::ToggleShortcuts,
-                        Command::ToggleHelp,
-                    ],
-                );
+                let mut more = vec![
+                    Command::CopyLink,
+                    Command::DownloadCsv,
+                    Command::ToggleRecord,
+                ];
+                if !windows {
+                    more.extend(WINDOWS);
+                }
+                more.extend([
+                    Command::ToggleShortcuts,
+                    Command::ToggleHelp,
+                    Command::CycleTheme,
+                ]);
+                more_menu_ui(ui, t, &more);
             }
         });
     }
@@ -179,6 +209,7 @@ impl Screen {
                     Command::ToggleTune,
                     Command::ToggleShortcuts,
                     Command::ToggleHelp,
+                    Command::CycleTheme,
                 ],
             );
         });
