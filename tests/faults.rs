@@ -299,9 +299,9 @@ fn fault_a_sweep_killed_at_random_points_resumes_to_the_same_bytes() {
     }
 }
 
-/// A tune of a few generations (two-cell map, 2-s walks): about a second.
+/// A tune of six generations (a two-cell map, 3-s walks): a fraction of a second.
 const TUNE_SPEC: &str =
-    "free=kv:0.3:2,h1:0.06:0.2;duration=2;budget=12;popsize=3;seed=4;objective=map=vdes=0.5,0.9";
+    "free=kv:0.3:2,h1:0.06:0.2;duration=3;budget=18;popsize=3;seed=4;objective=map=vdes=0.5,0.9";
 
 fn tune_args(spec: &str, extra: &[&str]) -> Vec<String> {
     let mut a: Vec<String> = ["tune", "--preset", "paper", "--spec", spec]

@@ -319,8 +319,9 @@ fn tune(
             break;
         }
         // What the journal already holds of this generation, then the rest walked.
-        let have = journaled.len().saturating_sub(all.len()).min(cs.len());
-        let mut evals: Vec<Evaluation> = journaled[all.len()..all.len() + have].to_vec();
+        let from = all.len().min(journaled.len());
+        let have = (journaled.len() - from).min(cs.len());
+        let mut evals: Vec<Evaluation> = journaled[from..from + have].to_vec();
         for (k, (e, c)) in evals.iter().zip(&cs).enumerate() {
             if e.index != c.index || e.link != c.link {
                 let path = staged.as_ref().map(|s| s.dir().join(EVALUATIONS));
