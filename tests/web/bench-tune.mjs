@@ -39,6 +39,16 @@ try {
   const state = async () => JSON.parse(await page.evaluate(() => window.biped.state()));
   const tune = async () => JSON.parse(await page.evaluate(() => window.biped.tune_state()));
   await sleep(2000);
+  // The main view without a search, for comparison.
+  {
+    const a = await state();
+    const w0 = Date.now();
+    await sleep(every * 1000);
+    const b = await state();
+    const wall = (Date.now() - w0) / 1000;
+    out.idle = { frame_ms: b.frame_ms, wall_ms_per_frame: (wall * 1000) / Math.max(1, b.frames - a.frames), sim_per_wall: (b.time_s - a.time_s) / wall };
+    console.log(JSON.stringify({ idle: out.idle }));
+  }
   const refused = await page.evaluate((s) => window.biped.tune(s), spec);
   if (refused) throw new Error(refused);
   const t0 = Date.now();
@@ -71,7 +81,7 @@ try {
   const last = out.samples[out.samples.length - 1];
   out.improved = last.best_score !== null && last.start_score !== null && last.best_score > last.start_score;
   out.evaluations_jsonl_lines = (await page.evaluate(() => window.biped.tune_evaluations())).split('\n').filter(Boolean).length;
-  console.log(JSON.stringify({ improved: out.improved, start_score: last.start_score, best_score: last.best_score, at_s: last.t_s }));
+  console.log(JSON.stringify({ idle: out.idle, improved: out.improved, start_score: last.start_score, best_score: last.best_score, at_s: last.t_s }));
   if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify(out, null, 2) + '\n');
 } finally {
   await browser.close();
