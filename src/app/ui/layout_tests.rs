@@ -51,6 +51,9 @@ fn every_plot_fits_with_labelled_axes_at_every_size() {
         let r = &a.screen.report;
         let screen = r.screen;
         assert_eq!(r.plots.len(), 5, "{w}×{h}: {} plots", r.plots.len());
+        // Plots scrolled out of view in a low window are skipped, so count those checked: a
+        // window where every plot scrolled away would otherwise check nothing.
+        let mut checked = 0;
         for p in &r.plots {
             // Below ~500 points of height the plots scroll (a visible scroll bar) instead.
             if h >= 500.0 {
@@ -75,7 +78,13 @@ fn every_plot_fits_with_labelled_axes_at_every_size() {
                 p.id,
                 p.frame.height()
             );
+            checked += 1;
         }
+        let want = if h >= 500.0 { 5 } else { 1 };
+        assert!(
+            checked >= want,
+            "{w}×{h}: only {checked} of the plots were in view to check"
+        );
         let lefts: Vec<f32> = r.plots.iter().map(|p| p.frame.left()).collect();
         assert!(
             lefts.iter().all(|l| (l - lefts[0]).abs() < 0.5),
