@@ -59,7 +59,7 @@ const SUMMARY: &[&str] = &[
     "trace_hash",
 ];
 
-const TRACE: &str = "time_s,support,x_c,y_c,th_st0,th_st1,th_st2,th_sw2,th_sw1,xd_c,yd_c,thd_st0,thd_st1,thd_st2,thd_sw2,thd_sw1,fx_st,fy_st,fx_sw,fy_sw,contact_st,contact_sw,slip_st,swing_des_x,swing_des_y,swing_x,swing_y,fy_des,fy_des_raw,tau_st1,tau_st2,tau_sw2,tau_sw1,tau_hip_right,tau_knee_right,tau_hip_left,tau_knee_left,x_hip,xd_hip,y_hip,yd_hip,hip_world_x,hip_world_y,hip_vx,hip_vy,torso,torso_rate,alpha,x_c_land,s_tor,s_c,energy,fx_ext,fy_ext";
+const TRACE: &str = "time_s,support,x_c,y_c,th_st0,th_st1,th_st2,th_sw2,th_sw1,xd_c,yd_c,thd_st0,thd_st1,thd_st2,thd_sw2,thd_sw1,fx_st,fy_st,fx_sw,fy_sw,contact_st,contact_sw,slip_st,swing_des_x,swing_des_y,swing_x,swing_y,fy_des,fy_des_raw,tau_st1,tau_st2,tau_sw2,tau_sw1,tau_hip_right,tau_knee_right,tau_hip_left,tau_knee_left,x_hip,xd_hip,y_hip,yd_hip,hip_world_x,hip_world_y,hip_vx,hip_vy,torso,torso_rate,alpha,x_c_land,s_tor,s_c,energy,fx_ext,fy_ext,power_act";
 
 const STEPS: &str =
     "step,start_s,duration_s,length_m,msm_time_s,msm_speed_mps,alpha_rad,alpha_saturated,fy_peak_n";

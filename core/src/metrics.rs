@@ -5,8 +5,7 @@
 //! Storage is bounded: per-step records stop after [`MAX_STEP_RECORDS`] (counters go on), and the
 //! torso window of the last seconds is a fixed ring, so a walk may run for hours.
 
-use crate::dynamics::RoleTorques;
-use crate::model::NQ;
+pub use crate::sample::positive_actuator_power;
 use crate::sample::Sample;
 use crate::sim::Sim;
 use serde::{Deserialize, Serialize};
@@ -104,20 +103,6 @@ pub struct Metrics {
     work_last: Option<[f64; 2]>,
     /// Weight m g of the walker, N.
     weight: f64,
-}
-
-/// Mechanical power the actuators put in, W: Σ_j max(0, τ_j q̇_j) over the four joints, with
-/// τ the torque applied (after the actuator limit) in role order `[τst1, τst2, τsw2, τsw1]` and
-/// q̇_j the rate of the relative angle it acts on (`q[3..7]`: a torque on the joint between
-/// links k and k+1 does the work τ (δφ_{k+1} − δφ_k), eq. 1's Bᵀτ). Only positive parts count:
-/// the actuators are taken not to recover energy when they brake (the usual definition of the
-/// mechanical cost of transport, e.g. Collins et al., Science 2005).
-pub fn positive_actuator_power(tau: &RoleTorques, qd: &[f64; NQ]) -> f64 {
-    let mut p = 0.0;
-    for j in 0..4 {
-        p += (tau[j] * qd[j + 3]).max(0.0);
-    }
-    p
 }
 
 impl Metrics {

@@ -264,6 +264,12 @@ pub static COLUMNS: &[Column] = &[
     col("fy_ext", "N", "its vertical component", |s| {
         Value::Num(s.f_ext[1])
     }),
+    col(
+        "power_act",
+        "W",
+        "positive actuator power Σ_j max(0, τ_j q̇_j) over the four joints at this sample (the commanded torques after the limit, the joints' relative rates): the integrand of the summary's cot_mech, which integrates it at every physics step",
+        |s| Value::Num(crate::sample::positive_actuator_power(&s.ctrl.tau, &s.qd)),
+    ),
 ];
 
 /// The CSV header line (with its newline).
