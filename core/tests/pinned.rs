@@ -12,21 +12,21 @@ use biped_core::trace::{csv_header, csv_row};
 
 /// (link or built-in preset, trace hash after 20 s, FNV-1a 64 of the 20-s trace.csv text).
 const PINS: &[(&str, &str, &str)] = &[
-    ("paper", "28b00ecd05e3542e", "f76b1707dd25f082"),
+    ("paper", "28b00ecd05e3542e", "99c4713c0298bd84"),
     (
         "paper-position-control",
         "1d0a1532bd9ef189",
-        "b8e9cbd1f4742210",
+        "6ea67337dd821518",
     ),
-    ("paper-pure-sign", "14e71c8c7b7443e6", "31c2bae9af0823c6"),
-    ("flat", "42a0c8c95a072e6c", "28f8290d0c7cb44c"),
-    ("rough-steps", "f274ed09bf35f448", "01f201232f1569f0"),
-    ("slow", "faaa70e65b9f1983", "e9071807e6615c51"),
-    ("fast", "b040646196ad77c1", "69e8dcfe33815bf9"),
-    ("vertical-risers", "e478a894775f9eb4", "b73593d29f9dcc7d"),
-    ("robust", "1a3ef63b8aad137e", "07949c676136d357"),
+    ("paper-pure-sign", "14e71c8c7b7443e6", "c3bbd635a75a890e"),
+    ("flat", "42a0c8c95a072e6c", "000722380caeb5fa"),
+    ("rough-steps", "f274ed09bf35f448", "fb098cbfc25ef8dc"),
+    ("slow", "faaa70e65b9f1983", "37cfcc011690f75e"),
+    ("fast", "b040646196ad77c1", "2d0b350fca4f8413"),
+    ("vertical-risers", "e478a894775f9eb4", "62b65c2ae6921bf1"),
+    ("robust", "1a3ef63b8aad137e", "dadd45d4767da068"),
     // The earlier default ground: the paper preset's trajectory before the ground changed.
-    ("paper-hard-ground", "9c895d5e5500d955", "491079ac29985523"),
+    ("paper-hard-ground", "9c895d5e5500d955", "3bcf03238a0a43b7"),
 ];
 
 /// Links beyond the built-ins that must keep their trajectories too (terrains and options the
@@ -35,47 +35,47 @@ const LINK_PINS: &[(&str, &str, &str)] = &[
     (
         "v=1&preset=rough-steps&seed=7",
         "822691af3f01cff2",
-        "100a1bf9f646c247",
+        "3be7d0063301aecf",
     ),
     (
         "v=1&preset=paper&kv=1.2&terrain=slope&slope=0.03",
         "4300a2c75e0efa71",
-        "ad1dae8cf2506e7d",
+        "abf632aed6019bf7",
     ),
     (
         "v=1&preset=paper&terrain=steps&steph=0.04&stepw=0.05&seed=3",
         "f5c93d2d8136f1db",
-        "13b5e47efae730ed",
+        "1c98a8d36d71f757",
     ),
     (
         "v=1&preset=paper&integ=rk4&dt=0.0002",
         "918ca7760089ec4e",
-        "5625e1e8dc7bc9b6",
+        "394af644fba34a93",
     ),
     (
         "v=1&preset=paper&swing=task&hctl=position&pff=false&amp=0.02&omega=25",
         "af68600538597719",
-        "e77ac9f06e65ad16",
+        "548abf027e6a2a5a",
     ),
     (
         "v=1&preset=flat&vdes=1.2&mu=0.6&tau0=gravity-row",
         "aac0f48966eebd94",
-        "e439ed6408fb8c0e",
+        "d49bd9e7c4d083a8",
     ),
     (
         "v=1&preset=slow&geom=vertical&side=left&vx0=0.3&sgrav=true&first=nominal",
         "2c695ea790a7dffa",
-        "73496300db1f619d",
+        "8ade7f6d5d150b3f",
     ),
     (
         "v=1&preset=paper&e=4:push=20,0,0.1&e=6.5:kv=1.1&e=6.5:swing=task&e=9:push=-5,3,0.25",
         "212e74e627188a2c",
-        "7e7a1c6171695c93",
+        "ef74cb95f786ceb0",
     ),
     (
         "v=1&preset=rough-steps&e=3:push=-60,0,0.1&e=3.02:push=0,-10,0.05",
         "b40dbee0c884b556",
-        "770b1fa2c649edcd",
+        "de76b34fcc870f34",
     ),
 ];
 
