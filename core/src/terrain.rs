@@ -1,4 +1,5 @@
-//! Ground profiles: flat, the paper's eq. (25), seeded random steps, and a constant slope.
+//! Ground profiles: flat, the paper's eq. (25), seeded random steps, a constant slope, and one
+//! step down or up at a given place (a blind drop: the controller is not told of it).
 //!
 //! The plateau profiles (eq. 25 and random steps) are piecewise constant: flat plateaus joined by
 //! vertical risers. A foot point that ends up below the surface next to a riser is, physically,
@@ -51,6 +52,15 @@ pub enum Terrain {
         /// Inclination, rad (positive: uphill in +x).
         angle: f64,
     },
+    /// Flat ground with one step at `x`: `g = 0` before it, `g = −height` from it on (positive
+    /// height: a step down, negative: a step up). Two plateaus joined by a vertical riser, so the
+    /// outline contact of the plateau profiles applies at the riser.
+    Drop {
+        /// Where the step is, m.
+        x: f64,
+        /// How far the ground drops there, m (negative: it rises).
+        height: f64,
+    },
 }
 
 impl Default for Terrain {
@@ -80,6 +90,8 @@ pub enum TerrainKind {
     Steps,
     /// A constant incline.
     Slope,
+    /// One step down (or up) on flat ground.
+    Drop,
 }
 
 impl Terrain {
@@ -90,6 +102,7 @@ impl Terrain {
             Terrain::Eq25 { .. } => TerrainKind::Eq25,
             Terrain::Steps { .. } => TerrainKind::Steps,
             Terrain::Slope { .. } => TerrainKind::Slope,
+            Terrain::Drop { .. } => TerrainKind::Drop,
         }
     }
 }
@@ -191,14 +204,20 @@ impl Terrain {
                 within("incline", incline, -0.5, 0.5, "rad")
             }
             Terrain::Slope { angle } => within("slope", angle, -0.5, 0.5, "rad"),
+            Terrain::Drop { x, height } => {
+                within("drop position", x, -1000.0, 1000.0, "m")?;
+                within("drop height", height, -0.5, 0.5, "m")
+            }
         }
     }
 
     /// Roughness as the paper reports it: peak-to-peak height of the plateaus, m
-    /// (eq. 25: 2A; random steps: the height bound; flat ground and slopes: 0).
+    /// (eq. 25: 2A; random steps: the height bound; a drop: its height; flat ground and
+    /// slopes: 0).
     pub fn roughness(&self) -> f64 {
         match *self {
             Terrain::Flat | Terrain::Slope { .. } => 0.0,
+            Terrain::Drop { height, .. } => height.abs(),
             Terrain::Eq25 { amplitude, .. } => 2.0 * amplitude,
             Terrain::Steps { height, .. } => height,
         }
@@ -227,6 +246,7 @@ impl Terrain {
         match *self {
             Terrain::Eq25 { omega, .. } => libm::round(omega * x) as i64,
             Terrain::Steps { width, .. } => libm::round(x / width) as i64,
+            Terrain::Drop { x: xd, .. } => i64::from(x >= xd),
             _ => 0,
         }
     }
@@ -252,6 +272,13 @@ impl Terrain {
         match *self {
             Terrain::Flat => 0.0,
             Terrain::Slope { angle } => x * libm::tan(angle),
+            Terrain::Drop { x: xd, height } => {
+                if x < xd {
+                    0.0
+                } else {
+                    -height
+                }
+            }
             Terrain::Eq25 {
                 amplitude,
                 omega,
@@ -291,6 +318,9 @@ impl Terrain {
                         kind: FaceKind::Top,
                     },
                 })
+            }
+            (Terrain::Drop { x: xd, height }, ContactGeometry::Outline) => {
+                drop_surface(p, xd, height)
             }
             (_, ContactGeometry::Vertical) | (Terrain::Flat, _) => {
                 let k = self.plateau_index(x);
@@ -462,6 +492,15 @@ impl Terrain {
     /// Vertices of the terrain outline between `x0` and `x1` (plateaus and their risers), for
     /// drawing. Appends to `out`.
     pub fn outline(&self, x0: f64, x1: f64, out: &mut Vec<[f64; 2]>) {
+        if let Terrain::Drop { x: xd, height } = *self {
+            out.push([x0, self.height(x0)]);
+            if x0 < xd && xd < x1 {
+                out.push([xd, 0.0]);
+                out.push([xd, -height]);
+            }
+            out.push([x1, self.height(x1)]);
+            return;
+        }
         match self.plateau_width() {
             None => {
                 out.push([x0, self.height(x0)]);
@@ -482,6 +521,54 @@ impl Terrain {
             }
         }
     }
+}
+
+/// Outline distance for [`Terrain::Drop`]: the nearest of the top of the plateau the point is
+/// under, the exposed part of the riser at `xd` (on the higher side) and the corner at its foot —
+/// [`Terrain::plateau_surface`]'s construction for two plateaus, heights 0 and `−height`.
+fn drop_surface(p: [f64; 2], xd: f64, height: f64) -> Option<Surface> {
+    let [x, y] = p;
+    let (k, h, other) = if x < xd {
+        (0, 0.0, -height)
+    } else {
+        (1, -height, 0.0)
+    };
+    if y >= h {
+        return None;
+    }
+    let mut best = Surface {
+        depth: h - y,
+        normal: [0.0, 1.0],
+        face: Face {
+            index: k,
+            kind: FaceKind::Top,
+        },
+    };
+    if other < h {
+        // The riser faces +x on the upper plateau before a step down, −x after a step up.
+        let (side, riser, corner_kind) = if k == 0 {
+            (1.0, FaceKind::RightRiser, FaceKind::RightCorner)
+        } else {
+            (-1.0, FaceKind::LeftRiser, FaceKind::LeftCorner)
+        };
+        let dx = (side * (xd - x)).max(0.0);
+        let cand = if y >= other {
+            Surface {
+                depth: dx,
+                normal: [side, 0.0],
+                face: Face {
+                    index: k,
+                    kind: riser,
+                },
+            }
+        } else {
+            corner(dx, other - y, side, k, corner_kind)
+        };
+        if cand.depth < best.depth {
+            best = cand;
+        }
+    }
+    (best.depth > 0.0).then_some(best)
 }
 
 /// Distance to a riser's foot corner at horizontal offset `dx` and vertical offset `dy` (both
@@ -638,6 +725,53 @@ mod tests {
             let b = t.plateau_surface(p);
             assert_eq!(a, b);
         }
+    }
+
+    #[test]
+    fn a_drop_is_flat_then_one_riser_with_the_outline_contact() {
+        let down = Terrain::Drop {
+            x: 2.0,
+            height: 0.2,
+        };
+        assert_eq!(down.height(1.999), 0.0);
+        assert_eq!(down.height(2.0), -0.2);
+        assert_eq!(down.height(50.0), -0.2);
+        assert_eq!(down.kind(), TerrainKind::Drop);
+        assert!((down.roughness() - 0.2).abs() < 1e-15);
+        // Before the edge, just inside the upper plateau's right face: pushed out along +x.
+        let r = down
+            .surface([2.0 - 1e-4, -0.01], ContactGeometry::Outline)
+            .unwrap();
+        assert!((r.depth - 1e-4).abs() < 1e-12 && r.normal == [1.0, 0.0], "{r:?}");
+        // Past the edge, in the air above the lower plateau: no contact; on it: its top.
+        assert!(down
+            .surface([2.0 + 1e-4, -0.01], ContactGeometry::Outline)
+            .is_none());
+        let t = down
+            .surface([2.5, -0.201], ContactGeometry::Outline)
+            .unwrap();
+        assert!((t.depth - 1e-3).abs() < 1e-12 && t.face.index == 1);
+        // A step up: the riser faces −x on the upper (second) plateau.
+        let up = Terrain::Drop {
+            x: 2.0,
+            height: -0.1,
+        };
+        let u = up
+            .surface([2.0 + 1e-4, 0.05], ContactGeometry::Outline)
+            .unwrap();
+        assert!((u.depth - 1e-4).abs() < 1e-12 && u.normal == [-1.0, 0.0], "{u:?}");
+        assert!(up
+            .surface([2.0 - 1e-4, 0.05], ContactGeometry::Outline)
+            .is_none());
+        // Vertical contact jumps at the riser, as eq. 2 reads.
+        let v = up
+            .surface([2.0 + 1e-4, 0.05], ContactGeometry::Vertical)
+            .unwrap();
+        assert!((v.depth - 0.05).abs() < 1e-12);
+        let mut o = Vec::new();
+        down.outline(0.0, 4.0, &mut o);
+        assert_eq!(o, vec![[0.0, 0.0], [2.0, 0.0], [2.0, -0.2], [4.0, -0.2]]);
+        assert!(Terrain::Drop { x: 0.0, height: 0.6 }.validate().is_err());
     }
 
     #[test]

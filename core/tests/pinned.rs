@@ -77,6 +77,23 @@ const LINK_PINS: &[(&str, &str, &str)] = &[
         "b40dbee0c884b556",
         "de76b34fcc870f34",
     ),
+    // The drop terrain: a 10-cm step down 3 m ahead (the paper's controller falls at it), an
+    // 8-cm step up (it walks on), and a 3-cm step down with eq. 2's vertical contact.
+    (
+        "v=1&preset=paper&terrain=drop",
+        "a50e75a2075eb8f5",
+        "6f65b2741e8ccfd5",
+    ),
+    (
+        "v=1&preset=paper&terrain=drop&droph=-0.08",
+        "60cd0bc83f5ea3b2",
+        "68a35d97c0bdc667",
+    ),
+    (
+        "v=1&preset=flat&terrain=drop&droph=0.03&dropx=1.5&geom=vertical",
+        "cf7b700de43b7f8a",
+        "a8f6c20e88d8cd67",
+    ),
 ];
 
 fn fnv(bytes: &[u8]) -> u64 {

@@ -50,6 +50,10 @@ pub struct TerrainSpec {
     pub slope: f64,
     /// Base incline under the plateau profiles (eq. 25, random steps), rad; 0 is level.
     pub incline: f64,
+    /// The drop: where the step is, m.
+    pub drop_x: f64,
+    /// The drop: how far the ground steps down there, m (negative: up).
+    pub drop_height: f64,
 }
 
 impl TerrainSpec {
@@ -69,13 +73,18 @@ impl TerrainSpec {
                 incline: self.incline,
             },
             TerrainKind::Slope => Terrain::Slope { angle: self.slope },
+            TerrainKind::Drop => Terrain::Drop {
+                x: self.drop_x,
+                height: self.drop_height,
+            },
         }
     }
 }
 
 impl Default for TerrainSpec {
     /// The paper's eq. 25 terrain; the other kinds' parameters are where switching to them
-    /// starts (2-cm random steps 10 cm wide, a 0.05-rad slope).
+    /// starts (2-cm random steps 10 cm wide, a 0.05-rad slope, a 10-cm step down 3 m ahead:
+    /// about the seventh step at 0.7 m/s, when the walk from Table 2's rest has settled).
     fn default() -> Self {
         Self {
             kind: TerrainKind::Eq25,
@@ -86,6 +95,8 @@ impl Default for TerrainSpec {
             seed: 1,
             slope: 0.05,
             incline: 0.0,
+            drop_x: 3.0,
+            drop_height: 0.1,
         }
     }
 }

@@ -398,6 +398,7 @@ choices!(TerrainKind, [
     "eq25" => TerrainKind::Eq25,
     "steps" => TerrainKind::Steps,
     "slope" => TerrainKind::Slope,
+    "drop" => TerrainKind::Drop,
 ]);
 
 /// Names of the terrain kinds, as the `terrain` parameter writes them.
@@ -594,7 +595,7 @@ pub static PARAMS: &[Param] = &[
         |p| p.contact.geometry),
     // --- Terrain ---
     choice!("terrain", "terrain", "terrain", TerrainKind, "eq. 25", false,
-        "flat, eq25 = A·sin(round(ω x)), steps = seeded random plateaus, slope = constant incline.",
+        "flat, eq25 = A·sin(round(ω x)), steps = seeded random plateaus, slope = constant incline, drop = flat ground with one step of height droph (down; negative: up) at x = dropx, unseen by the controller.",
         |p| p.terrain.kind),
     real!("amp", "terrain", "A", "m", 0.0, 0.2, "eq. 25", false,
         "Eq. 25 amplitude; the roughness (peak-to-peak) is 2A. Paper: 0.01 m (2 cm).",
@@ -619,6 +620,12 @@ pub static PARAMS: &[Param] = &[
     real!("incline", "terrain", "incline β", "rad", -0.3, 0.3, "", false,
         "Base incline under the plateau profiles (eq25, steps): plateau tops become segments of slope tan β, risers stay vertical with their heights unchanged, so roughness and slope mix. Positive: uphill. 0 (default) is the level terrain of eq. 25.",
         |p| p.terrain.incline).shown_if(|p| matches!(p.terrain.kind, TerrainKind::Eq25 | TerrainKind::Steps)),
+    real!("dropx", "terrain", "drop x", "m", -1000.0, 1000.0, "", false,
+        "Drop: where the ground steps, m from the start (the first support foot at x = 0). Default 3 m: about the seventh step at 0.7 m/s, after the walk from rest has settled.",
+        |p| p.terrain.drop_x).slider(0.0, 10.0).shown_if(|p| p.terrain.kind == TerrainKind::Drop),
+    real!("droph", "terrain", "drop height", "m", -0.5, 0.5, "", false,
+        "Drop: how far the ground steps down at dropx (positive: down, negative: up), as a vertical riser the controller does not know of (a blind step). Default 0.1 m.",
+        |p| p.terrain.drop_height).shown_if(|p| p.terrain.kind == TerrainKind::Drop),
     // --- Body (Table 1) ---
     real!("mto", "body", "M_to", "kg", 0.1, 500.0, "Table 1", false, "Torso mass.", |p| p.body.torso.mass),
     real!("jto", "body", "J_to", "kg·m²", 1e-4, 50.0, "Table 1", false, "Torso inertia about its COM.", |p| p.body.torso.inertia),

@@ -108,6 +108,7 @@ pub fn default_def(p: &Preset) -> SweepDef {
         TerrainKind::Eq25 => range("amp", 0.0, 0.03),
         TerrainKind::Steps => range("steph", 0.0, 0.05),
         TerrainKind::Slope => range("slope", -0.1, 0.1),
+        TerrainKind::Drop => range("droph", -0.15, 0.3),
         TerrainKind::Flat => range("mu", 0.2, 1.0),
     };
     SweepDef {
