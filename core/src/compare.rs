@@ -95,10 +95,12 @@ const NUMERIC_ROWS: &[(&str, &str, &str, Pick)] = &[
         |s| Some(s.torso_max_abs_recent_rad),
     ),
     ("rebounds", "rebounds", "", |s| Some(s.rebounds as f64)),
+    ("cot_mech", "mechanical cost of transport", "", |s| s.cot_mech),
 ];
 
 /// The table of run A against run B: time reached, steps, distance, MSM speed mean and spread,
-/// peak vertical force, torso excursion (whole walk and last window), rebounds, fell.
+/// peak vertical force, torso excursion (whole walk and last window), rebounds, mechanical cost
+/// of transport, fell.
 pub fn compare(a: &Summary, b: &Summary) -> Comparison {
     let mut rows: Vec<Row> = NUMERIC_ROWS
         .iter()

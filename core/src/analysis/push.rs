@@ -437,6 +437,15 @@ pub struct PhaseResult {
     pub backward: Search,
 }
 
+/// A figure for each direction of push.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PerDirection {
+    /// Forward (+x).
+    pub forward: f64,
+    /// Backward (−x), a magnitude.
+    pub backward: f64,
+}
+
 /// The whole test (the JSON of `biped push-recovery`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PushReport {
@@ -454,6 +463,10 @@ pub struct PushReport {
     pub min_forward_ns: f64,
     /// The smallest backward maximum, N·s.
     pub min_backward_ns: f64,
+    /// The same two per kilogram of the walker, N·s/kg: the speed change, m/s, of the largest
+    /// push it survives at its weakest phase, the figure that compares walkers of different
+    /// masses (ATRIAS: 1.0 N·s/kg).
+    pub min_ns_per_kg: PerDirection,
     /// Walks tried in all.
     pub trials: usize,
 }
@@ -483,13 +496,19 @@ pub fn report(prep: &Prepared, searches: &[Search]) -> Result<PushReport, Error>
         });
     }
     let min = |g: fn(&PhaseResult) -> f64| phases.iter().map(g).fold(f64::INFINITY, f64::min);
+    let mass = prep.preset.body.total_mass();
+    let (fwd, bwd) = (min(|p| p.max_forward_ns), min(|p| p.max_backward_ns));
     Ok(PushReport {
         preset: fragment(&prep.preset),
-        mass_kg: prep.preset.body.total_mass(),
+        mass_kg: mass,
         options: prep.opts.clone(),
         step_s: prep.step,
-        min_forward_ns: min(|p| p.max_forward_ns),
-        min_backward_ns: min(|p| p.max_backward_ns),
+        min_forward_ns: fwd,
+        min_backward_ns: bwd,
+        min_ns_per_kg: PerDirection {
+            forward: fwd / mass,
+            backward: bwd / mass,
+        },
         trials: searches.iter().map(|s| s.trials).sum(),
         phases,
     })

@@ -129,6 +129,8 @@ pub struct CellStats {
     pub time_to_fall_mean: Option<f64>,
     /// Mean time the support foot slipped, s.
     pub slip_mean: Option<f64>,
+    /// Mean mechanical cost of transport over the runs that have one (a settled step done).
+    pub cot_mean: Option<f64>,
     /// Link of the cell's first run.
     pub link: String,
     /// Trace hash of the cell's first valid run.
@@ -152,6 +154,7 @@ impl CellStats {
         let mut errs = Vec::new();
         let (mut fy, mut torso, mut reb, mut dist, mut walked, mut slip) =
             (vec![], vec![], vec![], vec![], vec![], vec![]);
+        let mut cot = vec![];
         let mut valid = 0;
         let mut successes = 0;
         let mut falls = 0;
@@ -173,6 +176,7 @@ impl CellStats {
             dist.push(s.distance_m);
             walked.push(s.t_end_s);
             slip.push(s.slip_time_s);
+            cot.extend(s.cot_mech);
         }
         Self {
             cell,
@@ -190,6 +194,7 @@ impl CellStats {
             distance_mean: mean(&dist),
             time_to_fall_mean: mean(&walked),
             slip_mean: mean(&slip),
+            cot_mean: mean(&cot),
             link: rows.first().map(|r| r.link.clone()).unwrap_or_default(),
             trace_hash: rows
                 .iter()
@@ -446,6 +451,13 @@ pub static METRICS: &[Metric] = &[
         higher_is_better: false,
         range: None,
         get: |c| c.slip_mean,
+    },
+    Metric {
+        name: "cot",
+        label: "mechanical cost of transport, mean",
+        higher_is_better: false,
+        range: None,
+        get: |c| c.cot_mean,
     },
 ];
 

@@ -34,8 +34,12 @@ impl Screen {
             let figures = if compact {
                 format!("t {:7.2} s · {:3} steps · {rate}", w.time(), w.metrics.touchdowns)
             } else {
+                let cot = w
+                    .metrics
+                    .cot_mech()
+                    .map_or_else(|| "  — ".into(), |c| format!("{c:.2}"));
                 format!(
-                    "t {:8.3} s · {:4} steps · MSM {last_msm} · {rate} · {:5.1} ms · {}",
+                    "t {:8.3} s · {:4} steps · MSM {last_msm} · CoT {cot} · {rate} · {:5.1} ms · {}",
                     w.time(),
                     w.metrics.touchdowns,
                     t.stats.frame_ms,
@@ -44,7 +48,7 @@ impl Screen {
             };
             ui.add(egui::Label::new(RichText::new(figures).monospace()).truncate())
                 .on_hover_text(format!(
-                    "Simulated time, steps, the hip speed at the last middle support moment, the speed achieved against real time, the mean time between frames ({:.1} ms, of which the app's own update {:.1} ms) and the renderer ({}).",
+                    "Simulated time, steps, the hip speed at the last middle support moment, the mechanical cost of transport of the settled steps (positive actuator work over weight × distance), the speed achieved against real time, the mean time between frames ({:.1} ms, of which the app's own update {:.1} ms) and the renderer ({}).",
                     t.stats.frame_ms, t.stats.update_ms, t.backend
                 ));
             let pal = theme::of(ui.ctx());
