@@ -95,7 +95,9 @@ const NUMERIC_ROWS: &[(&str, &str, &str, Pick)] = &[
         |s| Some(s.torso_max_abs_recent_rad),
     ),
     ("rebounds", "rebounds", "", |s| Some(s.rebounds as f64)),
-    ("cot_mech", "mechanical cost of transport", "", |s| s.cot_mech),
+    ("cot_mech", "mechanical cost of transport", "", |s| {
+        s.cot_mech
+    }),
 ];
 
 /// The table of run A against run B: time reached, steps, distance, MSM speed mean and spread,

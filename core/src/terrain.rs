@@ -742,7 +742,10 @@ mod tests {
         let r = down
             .surface([2.0 - 1e-4, -0.01], ContactGeometry::Outline)
             .unwrap();
-        assert!((r.depth - 1e-4).abs() < 1e-12 && r.normal == [1.0, 0.0], "{r:?}");
+        assert!(
+            (r.depth - 1e-4).abs() < 1e-12 && r.normal == [1.0, 0.0],
+            "{r:?}"
+        );
         // Past the edge, in the air above the lower plateau: no contact; on it: its top.
         assert!(down
             .surface([2.0 + 1e-4, -0.01], ContactGeometry::Outline)
@@ -759,7 +762,10 @@ mod tests {
         let u = up
             .surface([2.0 + 1e-4, 0.05], ContactGeometry::Outline)
             .unwrap();
-        assert!((u.depth - 1e-4).abs() < 1e-12 && u.normal == [-1.0, 0.0], "{u:?}");
+        assert!(
+            (u.depth - 1e-4).abs() < 1e-12 && u.normal == [-1.0, 0.0],
+            "{u:?}"
+        );
         assert!(up
             .surface([2.0 - 1e-4, 0.05], ContactGeometry::Outline)
             .is_none());
@@ -771,7 +777,12 @@ mod tests {
         let mut o = Vec::new();
         down.outline(0.0, 4.0, &mut o);
         assert_eq!(o, vec![[0.0, 0.0], [2.0, 0.0], [2.0, -0.2], [4.0, -0.2]]);
-        assert!(Terrain::Drop { x: 0.0, height: 0.6 }.validate().is_err());
+        assert!(Terrain::Drop {
+            x: 0.0,
+            height: 0.6
+        }
+        .validate()
+        .is_err());
     }
 
     #[test]

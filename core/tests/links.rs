@@ -280,7 +280,7 @@ fn set_rejects_with_the_allowed_values() {
     assert!(e.contains("allowed") && e.contains("kv"), "{e}");
     let e = apply_set(&mut p, "terrain=moon").unwrap_err();
     assert!(
-        matches!(&e, Error::UnknownChoice { key: "terrain", allowed, .. } if allowed == "flat, eq25, steps, slope"),
+        matches!(&e, Error::UnknownChoice { key: "terrain", allowed, .. } if allowed == "flat, eq25, steps, slope, drop"),
         "{e:?}"
     );
     let e = apply_set(&mut p, "kv=-1").unwrap_err();

@@ -38,6 +38,77 @@ pub struct ExtensionGains {
     pub height_arc: f64,
     /// κ of the vault limit on the touchdown angle ([`vault_limit`]); 0: off.
     pub vault: f64,
+    /// The swing foot's reach past X_n without a touchdown ([`step_down_reach`]); off: the
+    /// path's own continuation.
+    #[serde(default)]
+    pub step_down: StepDown,
+}
+
+/// Step-down reach: how the swing foot moves on when the ground is not where the path expected
+/// it (past X_n without a touchdown: a blind step down).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StepDown {
+    /// φ: fraction of the hip's travel the foot follows forward past X_n (0: it keeps the
+    /// path's end slope, at rest in the world or retracting; 1: it keeps its place relative to
+    /// the hip, and so the touchdown angle).
+    pub follow: f64,
+    /// λ: the least descent of the foot per metre of hip travel past X_n (0: the path's own).
+    pub rate: f64,
+    /// σ: how far the hip-height reference sinks per metre of hip travel past X_n, so the
+    /// support knee yields and the foot can reach the lower ground ([`step_down_sink`]).
+    #[serde(default)]
+    pub sink: f64,
+}
+
+impl StepDown {
+    /// Whether the reach differs from the path's own continuation.
+    pub fn on(&self) -> bool {
+        self.follow != 0.0 || self.rate != 0.0
+    }
+}
+
+/// The fraction of the swing leg's full length (thigh + shank) the step-down reach may ask
+/// of it: at full extension the leg's Jacobian is singular and the inverse kinematics flips the
+/// knee, which saturates the swing torques and throws the torso.
+pub const STEP_DOWN_REACH: f64 = 0.97;
+
+/// Bounded reach of the step-down: the desired foot point `p` (hip-relative, world-aligned) and
+/// its velocity `v` scaled back onto the circle of radius `r_max` = [`STEP_DOWN_REACH`] × the
+/// leg's length when it lies beyond it (`p' = p r_max/|p|`, `v'` without its radial part), so
+/// the leg stays bent while it reaches down. Returns `(p', v')`.
+pub fn bounded_reach(p: [f64; 2], v: [f64; 2], r_max: f64) -> ([f64; 2], [f64; 2]) {
+    let r = libm::sqrt(p[0] * p[0] + p[1] * p[1]);
+    if r <= r_max || r == 0.0 {
+        return (p, v);
+    }
+    let u = [p[0] / r, p[1] / r];
+    let radial = v[0] * u[0] + v[1] * u[1];
+    let k = r_max / r;
+    (
+        [p[0] * k, p[1] * k],
+        [k * (v[0] - radial * u[0]), k * (v[1] - radial * u[1])],
+    )
+}
+
+/// Step-down sink of the hip-height reference (eq. 23 past X_n without a touchdown): a leg of
+/// 0.9 m under a hip held at y_hip^des = 0.845 m reaches only a few centimetres below the
+/// support level, so a blind step down deeper than that is never found by the swing foot alone.
+/// The support knee yields instead: with `d = x_hip − X_n > 0`,
+/// `y_ref' = y_ref − σ d`, `ẏ_ref' = ẏ_ref − σ ẋ_hip` (0 before X_n, and once the foot lands the
+/// new step's reference — blended from the hip's height when the blend is on — takes over).
+/// Returns `(y_ref', ẏ_ref')`.
+pub fn step_down_sink(
+    sigma: f64,
+    (y_ref, yd_ref): (f64, f64),
+    x_n: f64,
+    (x_hip, xd_hip): (f64, f64),
+) -> (f64, f64) {
+    let d = x_hip - x_n;
+    if sigma == 0.0 || d <= 0.0 {
+        (y_ref, yd_ref)
+    } else {
+        (y_ref - sigma * d, yd_ref - sigma * xd_hip)
+    }
 }
 
 /// The landing approach: where the foot finishes its forward swing and how it meets the ground.
@@ -65,6 +136,7 @@ impl Default for ExtensionGains {
             height_blend: false,
             height_arc: 0.0,
             vault: 0.0,
+            step_down: StepDown::default(),
         }
     }
 }
@@ -85,9 +157,12 @@ impl ExtensionGains {
         self.slope_footholds >= 2
     }
 
-    /// Whether eq. (23)'s reference moves (slope frame, landing blend or arc).
+    /// Whether eq. (23)'s reference moves (slope frame, landing blend, arc or step-down sink).
     pub fn moving_height_reference(&self) -> bool {
-        self.slope_frame() || self.height_blend || self.height_arc > 0.0
+        self.slope_frame()
+            || self.height_blend
+            || self.height_arc > 0.0
+            || self.step_down.sink > 0.0
     }
 }
 
@@ -264,6 +339,42 @@ pub fn approach_branches(
     plan.fin_y = Cubic::hermite(x_r, y_r, descent, x_n, y_land, descent);
 }
 
+/// Step-down reach (past X_n without a touchdown; the ground is lower than the path expected).
+/// Eqs. (12)–(15) end at X_n with the foot at rest in the world (or retracting) and aiming h2
+/// below the support level; on a blind step down the hip then falls forward over the support
+/// foot's edge while the foot, left behind, meets the lower ground late and far behind the hip,
+/// or not before the walker topples. With `d = x_hip − X_n` and the path's end value `p_b` and
+/// slopes `s_b` (d/dx_hip, in the plan's frame), the reach is
+/// `x = x_b + (1 − φ) s_x,b d`, `y = y_b + ∫_0^d min(s_y,b − c u, −λ) du` (the steeper of
+/// the two descents):
+/// the foot follows the fraction φ of the hip's travel forward (φ = 1 holds the touchdown angle
+/// the speed law chose) and descends at least λ per metre of hip travel, `c` being the path's
+/// own reach-down curvature (0 with the landing approach, whose descent is straight). Returns
+/// the point and its slopes.
+pub fn step_down_reach(
+    reach: &StepDown,
+    (p_b, s_b): ([f64; 2], [f64; 2]),
+    curvature: f64,
+    d: f64,
+) -> ([f64; 2], [f64; 2]) {
+    let sx = (1.0 - reach.follow) * s_b[0];
+    let lam = reach.rate.max(0.0);
+    let (y, sy) = if curvature > 0.0 {
+        // −λ is the steeper until the path's own slope s_y,b − c u passes it at u*.
+        let u_star = ((s_b[1] + lam) / curvature).max(0.0);
+        if d <= u_star {
+            (-lam * d, -lam)
+        } else {
+            let own = s_b[1] * (d - u_star) - 0.5 * curvature * (d * d - u_star * u_star);
+            (-lam * u_star + own, s_b[1] - curvature * d)
+        }
+    } else {
+        let m = s_b[1].min(-lam);
+        (m * d, m)
+    };
+    ([p_b[0] + sx * d, p_b[1] + y], [sx, sy])
+}
+
 /// Hip-height reference in the slope frame: `y_ref = y_hip^des + tan β̂ · x_hip` with rate
 /// `ẏ_ref = tan β̂ · ẋ_hip`, the hip height above the support foot that keeps it `y_hip^des`
 /// above the estimated ground line under the hip. Returns `(y_ref, ẏ_ref)`.
@@ -349,6 +460,60 @@ mod tests {
         // With no error the integral alone holds the angle it reached.
         let (a0, _) = speed_law_pi(&ext, (x_n, y), 0.75, (0.7, 0.7), &mut sum);
         assert!(a0 > swing::nominal_angle(x_n, y));
+    }
+
+    #[test]
+    fn step_down_reach_continues_the_path_and_descends_at_least_lambda() {
+        // The paper's continuation: slope −(1 + r) in x, the parabola of curvature c in y.
+        let (c, back) = (3.0, 1.2);
+        let end = ([0.1, -0.86], [-back, 0.0]);
+        let own = |d: f64| [0.1 - back * d, -0.86 - 0.5 * c * d * d];
+        let same = StepDown {
+            follow: 0.0,
+            rate: 0.0,
+            sink: 0.0,
+        };
+        for d in [0.0, 0.05, 0.2] {
+            let (p, _) = step_down_reach(&same, end, c, d);
+            let q = own(d);
+            assert!((p[0] - q[0]).abs() < 1e-15 && (p[1] - q[1]).abs() < 1e-15);
+        }
+        // λ = 0.6: −λ until the parabola's slope −c d passes it at d = 0.2, continuous there.
+        let reach = StepDown {
+            follow: 1.0,
+            rate: 0.6,
+            sink: 0.0,
+        };
+        let (p, s) = step_down_reach(&reach, end, c, 0.1);
+        assert_eq!(p[0], 0.1, "φ = 1: the foot keeps its place under the hip");
+        assert!((p[1] - (-0.86 - 0.06)).abs() < 1e-15 && s[1] == -0.6);
+        let (a, _) = step_down_reach(&reach, end, c, 0.2 - 1e-9);
+        let (b, sb) = step_down_reach(&reach, end, c, 0.2 + 1e-9);
+        assert!((a[1] - b[1]).abs() < 1e-8 && (sb[1] + 0.6).abs() < 1e-7);
+        let (p, s) = step_down_reach(&reach, end, c, 0.3);
+        let want = -0.86 - 0.12 - 0.5 * c * (0.09 - 0.04);
+        assert!((p[1] - want).abs() < 1e-14 && (s[1] + 0.9).abs() < 1e-14);
+        // The straight descent of the landing approach: the steeper of its slope and −λ.
+        let (p, _) = step_down_reach(&reach, ([0.0, -0.8], [-1.0, -0.4]), 0.0, 0.5);
+        assert!((p[1] - (-0.8 - 0.3)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bounded_reach_keeps_the_leg_bent_and_sink_starts_at_x_n() {
+        let (p, v) = bounded_reach([0.3, -0.8], [1.0, -2.0], 1.0);
+        assert_eq!((p, v), ([0.3, -0.8], [1.0, -2.0]));
+        let (p, v) = bounded_reach([0.6, -0.8], [0.6, -0.8], 0.5);
+        assert!((p[0] - 0.3).abs() < 1e-15 && (p[1] + 0.4).abs() < 1e-15);
+        assert!(
+            v[0].abs() < 1e-15 && v[1].abs() < 1e-15,
+            "radial rate removed: {v:?}"
+        );
+        assert_eq!(
+            step_down_sink(0.7, (0.845, 0.0), 0.2, (0.15, 1.0)),
+            (0.845, 0.0)
+        );
+        let (y, yd) = step_down_sink(0.7, (0.845, 0.0), 0.2, (0.3, 1.0));
+        assert!((y - (0.845 - 0.07)).abs() < 1e-15 && yd == -0.7);
     }
 
     #[test]

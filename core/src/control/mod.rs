@@ -318,6 +318,7 @@ impl Controller {
         plan.x_n = x_n;
         plan.tan_slope = tan_slope;
         plan.retraction = p.ext.retraction;
+        plan.step_down = p.ext.step_down;
         plan.has_pre = false;
         let (alpha, sat) = self.msm_angle(v, x_n, body);
         self.set_msm(v, alpha, sat);
@@ -398,8 +399,14 @@ impl Controller {
         let [x_hip, _] = m.hip;
         let [xd_hip, _] = m.hip_rate;
         let (pd, slope) = self.step.plan.eval(x_hip);
-        self.out.swing_des = pd;
         let vd = [slope[0] * xd_hip, slope[1] * xd_hip];
+        let (pd, vd) = if p.ext.step_down.on() {
+            let r_max = extensions::STEP_DOWN_REACH * (b.thigh.length + b.shank.length);
+            extensions::bounded_reach(pd, vd, r_max)
+        } else {
+            (pd, vd)
+        };
+        self.out.swing_des = pd;
         // Desired position and velocity in the torso frame: rotate by −θtor, with the frame's
         // rotation rate.
         let (st, ct) = libm::sincos(s.torso);
@@ -447,6 +454,10 @@ impl Controller {
             if p.ext.height_blend {
                 let span = (self.step.plan.x_start, self.step.plan.x_n);
                 r = extensions::blended_reference(r, self.step.delta0, span, x);
+            }
+            if p.ext.step_down.sink > 0.0 {
+                let sigma = p.ext.step_down.sink;
+                r = extensions::step_down_sink(sigma, r, self.step.plan.x_n, x);
             }
             let y = (m.hip[1], m.hip_rate[1]);
             extensions::desired_force_tracking(&p.height, r, y, m_total * b.gravity)
@@ -521,6 +532,7 @@ impl Controller {
         plan.x_n = x_n;
         plan.tan_slope = tan_slope;
         plan.retraction = p.ext.retraction;
+        plan.step_down = p.ext.step_down;
         // Hold the foot where it is until a branch is built (a degenerate branch of MIN_BRANCH).
         plan.post_x = Cubic::hermite(x_hip, foot[0], 0.0, x_hip + MIN_BRANCH, foot[0], 0.0);
         plan.post_y = Cubic::hermite(x_hip, foot[1], 0.0, x_hip + MIN_BRANCH, foot[1], 0.0);

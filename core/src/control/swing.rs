@@ -141,6 +141,8 @@ pub struct SwingPlan {
     pub fin_x: Cubic,
     /// Final approach, y: a straight, slow descent through the expected ground level.
     pub fin_y: Cubic,
+    /// The reach past X_n without a touchdown ([`super::extensions::step_down_reach`]).
+    pub step_down: super::extensions::StepDown,
 }
 
 impl SwingPlan {
@@ -169,6 +171,10 @@ impl SwingPlan {
                 let (x, sx) = self.fin_x.eval(xb);
                 let (y, sy) = self.fin_y.eval(xb);
                 let d = x_hip - xb;
+                if self.step_down.on() {
+                    let end = ([x, y], [sx, sy]);
+                    return super::extensions::step_down_reach(&self.step_down, end, 0.0, d);
+                }
                 return ([x + sx * d, y + sy * d], [sx, sy]);
             }
             if x_hip >= self.fin_x.xa {
@@ -183,6 +189,10 @@ impl SwingPlan {
             let d = x_hip - xb;
             let c = self.reach_curvature;
             let back = 1.0 + self.retraction;
+            if self.step_down.on() {
+                let end = ([x, y], [-back, 0.0]);
+                return super::extensions::step_down_reach(&self.step_down, end, c, d);
+            }
             return ([x - back * d, y - 0.5 * c * d * d], [-back, -c * d]);
         }
         let (cx, cy) = if self.has_pre && x_hip <= self.pre_x.xb {

@@ -18,7 +18,7 @@ pub use link::{
 pub use registry::{param, param_or_err, Group, Kind, Param, Scale, GROUPS, PARAMS, TERRAIN_KINDS};
 
 use crate::contact::ContactParams;
-use crate::control::extensions::{Approach, ExtensionGains};
+use crate::control::extensions::{Approach, ExtensionGains, StepDown};
 use crate::control::height::{HeightControl, HeightGains};
 use crate::control::swing::SwingGains;
 use crate::control::ControllerParams;
@@ -315,6 +315,7 @@ pub(crate) fn robust() -> Preset {
             retraction: 0.0876,
             height_blend: true,
             height_arc: 0.9118,
+            step_down: StepDown::default(),
         },
         ..paper
     };
