@@ -315,7 +315,13 @@ pub(crate) fn robust() -> Preset {
             retraction: 0.0876,
             height_blend: true,
             height_arc: 0.9118,
-            step_down: StepDown::default(),
+            // The best point of a tune on blind drops (docs/records.md), as printed to four
+            // decimals; it also walks the downhill rough case the others missed.
+            step_down: StepDown {
+                follow: 0.5055,
+                rate: 1.2619,
+                sink: 0.7155,
+            },
         },
         ..paper
     };
