@@ -35,9 +35,15 @@ fn push_recovery_finds_thresholds_that_replay() {
     let v = json(&out);
     assert!((v["mass_kg"].as_f64().unwrap() - 46.888).abs() < 1e-9);
     // The weakest phase per kilogram, per direction (the figure walkers are compared by).
-    for (d, key) in [("forward", "min_forward_ns"), ("backward", "min_backward_ns")] {
+    for (d, key) in [
+        ("forward", "min_forward_ns"),
+        ("backward", "min_backward_ns"),
+    ] {
         let per_kg = v["min_ns_per_kg"][d].as_f64().unwrap();
-        assert!((per_kg - v[key].as_f64().unwrap() / 46.888).abs() < 1e-12, "{d}");
+        assert!(
+            (per_kg - v[key].as_f64().unwrap() / 46.888).abs() < 1e-12,
+            "{d}"
+        );
     }
     let phases = v["phases"].as_array().unwrap();
     assert_eq!(phases.len(), 2);

@@ -5,7 +5,10 @@
 //! elsewhere (`pinned.rs`, `reproduction.rs`); here it shows what the extensions buy: it falls on
 //! most of these cases.
 //!
-//! About 40 walks of 20 s; a few seconds in release mode.
+//! The records of docs/records.md (blind drops, slopes, speed, cost of transport, pushes) are
+//! asserted on their fixed cases below.
+//!
+//! About 70 walks of 20 s and 16 pushed walks; a few seconds in release mode.
 
 use biped_core::preset::{builtin, param, PARAMS};
 use biped_core::run;
@@ -162,4 +165,101 @@ fn every_extension_defaults_to_the_paper() {
     }
     assert_eq!(back.control.ext, paper.control.ext);
     let _ = param("xn").unwrap();
+}
+
+/// Walks each share link for 20 s; `None` when it lasts with its mean MSM speed within
+/// ±0.05 m/s of its `vdes`, else why not.
+fn link_failures(links: &[&str]) -> Vec<String> {
+    links
+        .par_iter()
+        .filter_map(|l| {
+            let p = biped_core::preset::parse_link(l).preset;
+            let s = run::walk(&p, 20.0, |_| {}).unwrap().summary();
+            match (&s.fall_reason, s.msm_speed_mean_mps) {
+                (Some(r), _) => Some(format!("{l}: fell at {:.2} s: {r}", s.t_end_s)),
+                (None, Some(m)) if (m - p.control.v_des).abs() <= REACH_MSM_TOLERANCE => None,
+                (None, m) => Some(format!("{l}: MSM mean {m:?}")),
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn robust_reaches_its_recorded_blind_drops_and_slopes() {
+    // docs/records.md: the largest blind step up (droph < 0) and down that walk at every speed
+    // of the record, and the slope range (the step-down reach carries the downhill end).
+    let bad = link_failures(&[
+        "v=1&preset=robust&terrain=drop&droph=-0.12&vdes=0.5",
+        "v=1&preset=robust&terrain=drop&droph=-0.1&vdes=0.75",
+        "v=1&preset=robust&terrain=drop&droph=-0.12&vdes=1",
+        "v=1&preset=robust&terrain=drop&droph=0.06&vdes=0.5",
+        "v=1&preset=robust&terrain=drop&droph=0.04&vdes=0.75",
+        "v=1&preset=robust&terrain=drop&droph=0.04&vdes=1",
+        "v=1&preset=robust&terrain=slope&slope=-0.15",
+        "v=1&preset=robust&terrain=slope&slope=0.18",
+    ]);
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+#[test]
+fn the_step_down_reach_is_what_walks_the_step_up_and_the_steeper_downhill() {
+    // The same cases with the step-down reach off (robust before it) fall.
+    let off = "&sdfollow=0&sdrate=0&sdsink=0";
+    let cases = [
+        "v=1&preset=robust&terrain=drop&droph=-0.12&vdes=0.5",
+        "v=1&preset=robust&terrain=slope&slope=-0.15",
+    ];
+    let links: Vec<String> = cases.iter().map(|c| format!("{c}{off}")).collect();
+    let links: Vec<&str> = links.iter().map(String::as_str).collect();
+    assert_eq!(link_failures(&links).len(), cases.len());
+}
+
+#[test]
+fn the_fast_setting_regulates_1_6_m_per_s_and_robust_is_frugal() {
+    // docs/records.md's speed record: robust with the α clip open, X_n 0.2 m scheduled in
+    // proportion to the speed and a looser vault limit regulates 0.5–1.6 m/s (Froude 0.29) on
+    // flat ground, here its ends, and the paper's terrain up to 1.6 m/s, here 1.3.
+    let fast = "v=1&preset=robust&amin=0&xn=0.2&xnexp=1&vault=0.85";
+    let links = [
+        format!("{fast}&terrain=flat&vdes=1.6"),
+        format!("{fast}&terrain=flat&vdes=0.5"),
+        format!("{fast}&vdes=1.3"),
+    ];
+    let links: Vec<&str> = links.iter().map(String::as_str).collect();
+    let bad = link_failures(&links);
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+    // robust itself does not: it settles near 1.13 m/s.
+    assert_eq!(
+        link_failures(&["v=1&preset=robust&terrain=flat&vdes=1.6"]).len(),
+        1
+    );
+    // The mechanical cost of transport at 0.7 m/s on flat ground: 0.169, a third of the target.
+    let p = biped_core::preset::parse_link("v=1&preset=robust&terrain=flat").preset;
+    let s = run::walk(&p, 20.0, |_| {}).unwrap().summary();
+    let cot = s.cot_mech.unwrap();
+    assert!((0.15..0.19).contains(&cot), "cot_mech {cot}");
+}
+
+#[test]
+fn robust_survives_its_recorded_pushes_at_every_phase() {
+    // docs/records.md: `biped push-recovery --preset robust --set terrain=flat` finds at least
+    // 22 N·s forward and 15.5 N·s backward at each of its 8 phases; each is survived (the walk
+    // lasts and its MSM speed comes back into the band) as the analysis judges it.
+    use biped_core::analysis::push::{prepare, PushOptions};
+    let p = biped_core::preset::parse_link("v=1&preset=robust&terrain=flat").preset;
+    let prep = prepare(&p, &PushOptions::default()).unwrap();
+    let n = prep.phase_times().len();
+    let bad: Vec<String> = (0..n)
+        .into_par_iter()
+        .flat_map(|i| {
+            let (v_ref, _) = prep.reference(i).unwrap();
+            [22.0, -15.5]
+                .into_iter()
+                .map(|imp| prep.trial(i, imp, v_ref))
+                .filter(|t| !t.survived)
+                .map(|t| format!("phase {i}, {} N·s: {:?}", t.impulse_ns, t.why))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
