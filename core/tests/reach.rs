@@ -262,4 +262,21 @@ fn robust_survives_its_recorded_pushes_at_every_phase() {
         })
         .collect();
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+    // Judged as a kick is (no fall in the 10 s after it, the band opened to ±1 m/s), it survives
+    // 40 N·s forward (0.85 N·s/kg) at every phase (the first falls come at 41–53 N·s): the
+    // band, not a fall, sets the 22 N·s.
+    let open = PushOptions {
+        tolerance_mps: 1.0,
+        ..PushOptions::default()
+    };
+    let prep = prepare(&p, &open).unwrap();
+    let fell: Vec<String> = (0..n)
+        .into_par_iter()
+        .filter_map(|i| {
+            let (v_ref, _) = prep.reference(i).unwrap();
+            let t = prep.trial(i, 40.0, v_ref);
+            (!t.survived).then(|| format!("phase {i}: {:?}", t.why))
+        })
+        .collect();
+    assert!(fell.is_empty(), "{}", fell.join("\n"));
 }
