@@ -405,7 +405,7 @@ impl WebHandle {
 
     /// Makes evaluation `index` (negative: the best) the run's parameters in one undo step;
     /// "" or why not.
-    pub fn tune_adopt(&self, index: i64) -> String {
+    pub fn tune_adopt(&self, index: i32) -> String {
         let i = usize::try_from(index).ok();
         self.answer(|a| a.tuner.adopt_tuned(i))
     }
@@ -415,6 +415,41 @@ impl WebHandle {
     pub fn tune_evaluations(&self) -> String {
         self.with(|a| a.tuner.tune.evaluations_jsonl())
             .unwrap_or_default()
+    }
+
+    /// Wants a video recording of the window (`on`) or none: the page's recorder
+    /// (`web/recorder.js`) follows the wish.
+    pub fn record(&self, on: bool) {
+        self.change(|a| a.tuner.video.set(on, &mut a.tuner.messages));
+    }
+
+    /// Whether a recording is wanted (Record in the toolbar, or `record(true)`).
+    pub fn record_wanted(&self) -> bool {
+        self.with(|a| a.tuner.video.wanted).unwrap_or(false)
+    }
+
+    /// The recording's file name: the preset and the walk's time at the start, so recordings
+    /// of one session keep apart.
+    pub fn record_name(&self) -> String {
+        self.with(|a| {
+            let d = &a.tuner.driver;
+            format!(
+                "biped-{}-t{:.0}s.webm",
+                d.preset().base,
+                d.head().walker().time()
+            )
+        })
+        .unwrap_or_else(|| "biped.webm".into())
+    }
+
+    /// The page's recorder reports: recording or not, bytes so far, a problem ("" when none),
+    /// the size of a file just saved (negative: none).
+    pub fn record_report(&self, active: bool, bytes: f64, error: &str, saved: f64) {
+        self.change(|a| {
+            a.tuner
+                .video
+                .report(active, bytes, error, saved, &mut a.tuner.messages)
+        });
     }
 
     /// The live return map as JSON ([`api::ReturnMapState`]).
