@@ -250,7 +250,7 @@ fn robust_survives_its_recorded_pushes_at_every_phase() {
     use biped_core::analysis::push::{prepare, PushOptions};
     let p = biped_core::preset::parse_link("v=1&preset=robust&terrain=flat").preset;
     let prep = prepare(&p, &PushOptions::default()).unwrap();
-    let n = prep.phase_times().len();
+    let n = prep.options().phases;
     let bad: Vec<String> = (0..n)
         .into_par_iter()
         .flat_map(|i| {

@@ -66,7 +66,7 @@ struct RunArgs {
     #[arg(long, allow_negative_numbers = true)]
     tolerance: Option<f64>,
     /// The metric map.png is coloured by (success, msm_error, peak_fy, torso, rebounds,
-    /// distance, time_to_fall, slip).
+    /// distance, time_to_fall, slip, cot).
     #[arg(long, default_value = "success")]
     metric: String,
     /// Worker threads (default: every core).
