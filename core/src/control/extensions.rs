@@ -333,14 +333,10 @@ pub fn approach_branches(
 /// the two descents):
 /// the foot follows the fraction φ of the hip's travel forward (φ = 1 holds the touchdown angle
 /// the speed law chose) and descends at least λ per metre of hip travel, `c` being the path's
-/// own reach-down curvature (0 with the landing approach, whose descent is straight). Returns
-/// the point and its slopes.
-pub fn step_down_reach(
-    reach: &StepDown,
-    (p_b, s_b): ([f64; 2], [f64; 2]),
-    curvature: f64,
-    d: f64,
-) -> ([f64; 2], [f64; 2]) {
+/// own reach-down curvature (0 with the landing approach, whose descent is straight), all from
+/// [`swing::SwingPlan::past_end`]. Returns the point and its slopes, in the plan's frame.
+pub fn step_down_reach(reach: &StepDown, past: swing::PastEnd) -> ([f64; 2], [f64; 2]) {
+    let ((p_b, s_b), curvature, d) = (past.end, past.curvature, past.d);
     let sx = (1.0 - reach.follow) * s_b[0];
     let lam = reach.rate.max(0.0);
     let (y, sy) = if curvature > 0.0 {
@@ -446,6 +442,10 @@ mod tests {
         assert!(a0 > swing::nominal_angle(x_n, y));
     }
 
+    fn past(end: ([f64; 2], [f64; 2]), curvature: f64, d: f64) -> swing::PastEnd {
+        swing::PastEnd { end, curvature, d }
+    }
+
     #[test]
     fn step_down_reach_continues_the_path_and_descends_at_least_lambda() {
         // The paper's continuation: slope −(1 + r) in x, the parabola of curvature c in y.
@@ -458,7 +458,7 @@ mod tests {
             sink: 0.0,
         };
         for d in [0.0, 0.05, 0.2] {
-            let (p, _) = step_down_reach(&same, end, c, d);
+            let (p, _) = step_down_reach(&same, past(end, c, d));
             let q = own(d);
             assert!((p[0] - q[0]).abs() < 1e-15 && (p[1] - q[1]).abs() < 1e-15);
         }
@@ -468,17 +468,17 @@ mod tests {
             rate: 0.6,
             sink: 0.0,
         };
-        let (p, s) = step_down_reach(&reach, end, c, 0.1);
+        let (p, s) = step_down_reach(&reach, past(end, c, 0.1));
         assert_eq!(p[0], 0.1, "φ = 1: the foot keeps its place under the hip");
         assert!((p[1] - (-0.86 - 0.06)).abs() < 1e-15 && s[1] == -0.6);
-        let (a, _) = step_down_reach(&reach, end, c, 0.2 - 1e-9);
-        let (b, sb) = step_down_reach(&reach, end, c, 0.2 + 1e-9);
+        let (a, _) = step_down_reach(&reach, past(end, c, 0.2 - 1e-9));
+        let (b, sb) = step_down_reach(&reach, past(end, c, 0.2 + 1e-9));
         assert!((a[1] - b[1]).abs() < 1e-8 && (sb[1] + 0.6).abs() < 1e-7);
-        let (p, s) = step_down_reach(&reach, end, c, 0.3);
+        let (p, s) = step_down_reach(&reach, past(end, c, 0.3));
         let want = -0.86 - 0.12 - 0.5 * c * (0.09 - 0.04);
         assert!((p[1] - want).abs() < 1e-14 && (s[1] + 0.9).abs() < 1e-14);
         // The straight descent of the landing approach: the steeper of its slope and −λ.
-        let (p, _) = step_down_reach(&reach, ([0.0, -0.8], [-1.0, -0.4]), 0.0, 0.5);
+        let (p, _) = step_down_reach(&reach, past(([0.0, -0.8], [-1.0, -0.4]), 0.0, 0.5));
         assert!((p[1] - (-0.8 - 0.3)).abs() < 1e-15);
     }
 

@@ -26,7 +26,10 @@ use extensions::ExtensionGains;
 use footholds::Footholds;
 use height::{HeightControl, HeightGains, PositionServo, SupportKnee, Tau0};
 use serde::{Deserialize, Serialize};
-use swing::{Cubic, SwingGains, SwingJoints, SwingPlan, SwingTracking, MIN_BRANCH, MIN_REACH_DROP};
+use swing::{
+    from_slope_frame, Cubic, SwingGains, SwingJoints, SwingPlan, SwingTracking, MIN_BRANCH,
+    MIN_REACH_DROP,
+};
 use torso::TorsoGains;
 
 /// How the first step, which starts at the MSM, chooses its landing (the paper's Table 2 start).
@@ -318,7 +321,6 @@ impl Controller {
         plan.x_n = x_n;
         plan.tan_slope = tan_slope;
         plan.retraction = p.ext.retraction;
-        plan.step_down = p.ext.step_down;
         plan.has_pre = false;
         let (alpha, sat) = self.msm_angle(v, x_n, body);
         self.set_msm(v, alpha, sat);
@@ -398,7 +400,15 @@ impl Controller {
         let p = &self.params;
         let [x_hip, _] = m.hip;
         let [xd_hip, _] = m.hip_rate;
-        let (pd, slope) = self.step.plan.eval(x_hip);
+        let plan = &self.step.plan;
+        let (pd, slope) = match plan.past_end(x_hip) {
+            Some(past) if p.ext.step_down.on() => {
+                let (q, sl) = extensions::step_down_reach(&p.ext.step_down, past);
+                let t = plan.tan_slope;
+                (from_slope_frame(t, q), from_slope_frame(t, sl))
+            }
+            _ => plan.eval(x_hip),
+        };
         let vd = [slope[0] * xd_hip, slope[1] * xd_hip];
         let (pd, vd) = if p.ext.step_down.on() {
             let r_max = extensions::STEP_DOWN_REACH * (b.thigh.length + b.shank.length);
@@ -532,7 +542,6 @@ impl Controller {
         plan.x_n = x_n;
         plan.tan_slope = tan_slope;
         plan.retraction = p.ext.retraction;
-        plan.step_down = p.ext.step_down;
         // Hold the foot where it is until a branch is built (a degenerate branch of MIN_BRANCH).
         plan.post_x = Cubic::hermite(x_hip, foot[0], 0.0, x_hip + MIN_BRANCH, foot[0], 0.0);
         plan.post_y = Cubic::hermite(x_hip, foot[1], 0.0, x_hip + MIN_BRANCH, foot[1], 0.0);

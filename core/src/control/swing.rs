@@ -135,8 +135,6 @@ pub struct SwingPlan {
     pub fin_x: Cubic,
     /// Final approach, y: a straight, slow descent through the expected ground level.
     pub fin_y: Cubic,
-    /// The reach past X_n without a touchdown ([`super::extensions::step_down_reach`]).
-    pub step_down: super::extensions::StepDown,
 }
 
 impl SwingPlan {
@@ -162,10 +160,6 @@ impl SwingPlan {
                 let (x, sx) = self.fin_x.eval(xb);
                 let (y, sy) = self.fin_y.eval(xb);
                 let d = x_hip - xb;
-                if self.step_down.on() {
-                    let end = ([x, y], [sx, sy]);
-                    return super::extensions::step_down_reach(&self.step_down, end, 0.0, d);
-                }
                 return ([x + sx * d, y + sy * d], [sx, sy]);
             }
             if x_hip >= self.fin_x.xa {
@@ -180,10 +174,6 @@ impl SwingPlan {
             let d = x_hip - xb;
             let c = self.reach_curvature;
             let back = 1.0 + self.retraction;
-            if self.step_down.on() {
-                let end = ([x, y], [-back, 0.0]);
-                return super::extensions::step_down_reach(&self.step_down, end, c, d);
-            }
             return ([x - back * d, y - 0.5 * c * d * d], [-back, -c * d]);
         }
         let (cx, cy) = if self.has_pre && x_hip <= self.pre_x.xb {
@@ -194,6 +184,34 @@ impl SwingPlan {
         let (x, sx) = cx.eval(x_hip);
         let (y, sy) = cy.eval(x_hip);
         ([x, y], [sx, sy])
+    }
+
+    /// Past X_n without a touchdown (`x_hip` beyond the path's end): the path's value and slopes
+    /// at its end (in the plan's frame), the curvature of its own reach-down (0 with the landing
+    /// approach, whose descent is straight) and the hip travel d past the end; None before it.
+    /// The step-down reach extension continues the path from there.
+    pub fn past_end(&self, x_hip: f64) -> Option<PastEnd> {
+        let (cx, cy, curvature) = if self.has_fin {
+            (&self.fin_x, &self.fin_y, 0.0)
+        } else {
+            (&self.post_x, &self.post_y, self.reach_curvature)
+        };
+        let xb = cx.xb;
+        if x_hip <= xb {
+            return None;
+        }
+        let (x, sx) = cx.eval(xb);
+        let (y, sy) = cy.eval(xb);
+        let slope = if self.has_fin {
+            [sx, sy]
+        } else {
+            [-(1.0 + self.retraction), 0.0]
+        };
+        Some(PastEnd {
+            end: ([x, y], slope),
+            curvature,
+            d: x_hip - xb,
+        })
     }
 
     /// The landing branch, eqs. (12)–(15): from `from` (value and slope at `xa`) to the landing
@@ -229,6 +247,17 @@ pub fn from_slope_frame(tan_beta: f64, p: [f64; 2]) -> [f64; 2] {
     } else {
         [p[0], p[1] + tan_beta * p[0]]
     }
+}
+
+/// Where a swing path ended, for a foot that is past it ([`SwingPlan::past_end`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PastEnd {
+    /// Value and slopes (d/dx_hip) at the end, in the plan's frame.
+    pub end: ([f64; 2], [f64; 2]),
+    /// Curvature of the path's own reach-down past the end, 1/m.
+    pub curvature: f64,
+    /// Hip travel past the end, m.
+    pub d: f64,
 }
 
 /// How the swing foot tracks its trajectory.
