@@ -26,7 +26,10 @@ use extensions::ExtensionGains;
 use footholds::Footholds;
 use height::{HeightControl, HeightGains, PositionServo, SupportKnee, Tau0};
 use serde::{Deserialize, Serialize};
-use swing::{Cubic, SwingGains, SwingJoints, SwingPlan, SwingTracking, MIN_BRANCH, MIN_REACH_DROP};
+use swing::{
+    from_slope_frame, Cubic, SwingGains, SwingJoints, SwingPlan, SwingTracking, MIN_BRANCH,
+    MIN_REACH_DROP,
+};
 use torso::TorsoGains;
 
 /// How the first step, which starts at the MSM, chooses its landing (the paper's Table 2 start).
@@ -397,9 +400,23 @@ impl Controller {
         let p = &self.params;
         let [x_hip, _] = m.hip;
         let [xd_hip, _] = m.hip_rate;
-        let (pd, slope) = self.step.plan.eval(x_hip);
-        self.out.swing_des = pd;
+        let plan = &self.step.plan;
+        let (pd, slope) = match plan.past_end(x_hip) {
+            Some(past) if p.ext.step_down.on() => {
+                let (q, sl) = extensions::step_down_reach(&p.ext.step_down, past);
+                let t = plan.tan_slope;
+                (from_slope_frame(t, q), from_slope_frame(t, sl))
+            }
+            _ => plan.eval(x_hip),
+        };
         let vd = [slope[0] * xd_hip, slope[1] * xd_hip];
+        let (pd, vd) = if p.ext.step_down.on() {
+            let r_max = extensions::STEP_DOWN_REACH * (b.thigh.length + b.shank.length);
+            extensions::bounded_reach(pd, vd, r_max)
+        } else {
+            (pd, vd)
+        };
+        self.out.swing_des = pd;
         // Desired position and velocity in the torso frame: rotate by −θtor, with the frame's
         // rotation rate.
         let (st, ct) = libm::sincos(s.torso);
@@ -447,6 +464,10 @@ impl Controller {
             if p.ext.height_blend {
                 let span = (self.step.plan.x_start, self.step.plan.x_n);
                 r = extensions::blended_reference(r, self.step.delta0, span, x);
+            }
+            if p.ext.step_down.sink > 0.0 {
+                let sigma = p.ext.step_down.sink;
+                r = extensions::step_down_sink(sigma, r, self.step.plan.x_n, x);
             }
             let y = (m.hip[1], m.hip_rate[1]);
             extensions::desired_force_tracking(&p.height, r, y, m_total * b.gravity)

@@ -186,6 +186,34 @@ impl SwingPlan {
         ([x, y], [sx, sy])
     }
 
+    /// Past X_n without a touchdown (`x_hip` beyond the path's end): the path's value and slopes
+    /// at its end (in the plan's frame), the curvature of its own reach-down (0 with the landing
+    /// approach, whose descent is straight) and the hip travel d past the end; None before it.
+    /// The step-down reach extension continues the path from there.
+    pub fn past_end(&self, x_hip: f64) -> Option<PastEnd> {
+        let (cx, cy, curvature) = if self.has_fin {
+            (&self.fin_x, &self.fin_y, 0.0)
+        } else {
+            (&self.post_x, &self.post_y, self.reach_curvature)
+        };
+        let xb = cx.xb;
+        if x_hip <= xb {
+            return None;
+        }
+        let (x, sx) = cx.eval(xb);
+        let (y, sy) = cy.eval(xb);
+        let slope = if self.has_fin {
+            [sx, sy]
+        } else {
+            [-(1.0 + self.retraction), 0.0]
+        };
+        Some(PastEnd {
+            end: ([x, y], slope),
+            curvature,
+            d: x_hip - xb,
+        })
+    }
+
     /// The landing branch, eqs. (12)–(15): from `from` (value and slope at `xa`) to the landing
     /// point `(X_c, y_land)` at X_n, with the foot at rest in the world horizontally (eq. 13's
     /// slope −1, or `−(1 + r)` with retraction) and no vertical speed; with the landing approach
@@ -219,6 +247,17 @@ pub fn from_slope_frame(tan_beta: f64, p: [f64; 2]) -> [f64; 2] {
     } else {
         [p[0], p[1] + tan_beta * p[0]]
     }
+}
+
+/// Where a swing path ended, for a foot that is past it ([`SwingPlan::past_end`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PastEnd {
+    /// Value and slopes (d/dx_hip) at the end, in the plan's frame.
+    pub end: ([f64; 2], [f64; 2]),
+    /// Curvature of the path's own reach-down past the end, 1/m.
+    pub curvature: f64,
+    /// Hip travel past the end, m.
+    pub d: f64,
 }
 
 /// How the swing foot tracks its trajectory.

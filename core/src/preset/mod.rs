@@ -18,7 +18,7 @@ pub use link::{
 pub use registry::{param, param_or_err, Group, Kind, Param, Scale, GROUPS, PARAMS, TERRAIN_KINDS};
 
 use crate::contact::ContactParams;
-use crate::control::extensions::{Approach, ExtensionGains};
+use crate::control::extensions::{Approach, ExtensionGains, StepDown};
 use crate::control::height::{HeightControl, HeightGains};
 use crate::control::swing::SwingGains;
 use crate::control::ControllerParams;
@@ -50,6 +50,10 @@ pub struct TerrainSpec {
     pub slope: f64,
     /// Base incline under the plateau profiles (eq. 25, random steps), rad; 0 is level.
     pub incline: f64,
+    /// The drop: where the step is, m.
+    pub drop_x: f64,
+    /// The drop: how far the ground steps down there, m (negative: up).
+    pub drop_height: f64,
 }
 
 impl TerrainSpec {
@@ -69,13 +73,18 @@ impl TerrainSpec {
                 incline: self.incline,
             },
             TerrainKind::Slope => Terrain::Slope { angle: self.slope },
+            TerrainKind::Drop => Terrain::Drop {
+                x: self.drop_x,
+                height: self.drop_height,
+            },
         }
     }
 }
 
 impl Default for TerrainSpec {
     /// The paper's eq. 25 terrain; the other kinds' parameters are where switching to them
-    /// starts (2-cm random steps 10 cm wide, a 0.05-rad slope).
+    /// starts (2-cm random steps 10 cm wide, a 0.05-rad slope, a 10-cm step down 3 m ahead:
+    /// about the seventh step at 0.7 m/s, when the walk from Table 2's rest has settled).
     fn default() -> Self {
         Self {
             kind: TerrainKind::Eq25,
@@ -86,6 +95,8 @@ impl Default for TerrainSpec {
             seed: 1,
             slope: 0.05,
             incline: 0.0,
+            drop_x: 3.0,
+            drop_height: 0.1,
         }
     }
 }
@@ -304,6 +315,13 @@ pub(crate) fn robust() -> Preset {
             retraction: 0.0876,
             height_blend: true,
             height_arc: 0.9118,
+            // The best point of a tune on blind drops (docs/records.md), as printed to four
+            // decimals; it also walks the downhill rough case the others missed.
+            step_down: StepDown {
+                follow: 0.5055,
+                rate: 1.2619,
+                sink: 0.7155,
+            },
         },
         ..paper
     };

@@ -398,6 +398,7 @@ choices!(TerrainKind, [
     "eq25" => TerrainKind::Eq25,
     "steps" => TerrainKind::Steps,
     "slope" => TerrainKind::Slope,
+    "drop" => TerrainKind::Drop,
 ]);
 
 /// Names of the terrain kinds, as the `terrain` parameter writes them.
@@ -568,6 +569,15 @@ pub static PARAMS: &[Param] = &[
     real!("retract", "ext", "retraction r", "", 0.0, 2.0, "eq. 13", true,
         "Swing-leg retraction: the landing branch ends with slope −(1 + r) instead of eq. 13's −1, so at touchdown the foot moves back in the world at r·ẋ_hip (a later, lower touchdown lands nearer the hip). Default 0 = at rest, eq. 13.",
         |p| p.control.ext.retraction),
+    real!("sdfollow", "ext", "step-down follow φ", "", 0.0, 1.0, "eq. 13", true,
+        "Step-down reach: past X_n without a touchdown (the ground is lower than planned, a blind step down) the foot follows the fraction φ of the hip's travel forward instead of staying at rest in the world (or retracting), so it lands ahead of the falling hip; φ = 1 keeps the touchdown angle the speed law chose. Default 0 = the path's own continuation.",
+        |p| p.control.ext.step_down.follow),
+    real!("sdrate", "ext", "step-down descent λ", "", 0.0, 5.0, "eq. 15", true,
+        "Step-down reach: past X_n without a touchdown the foot descends at least λ m per m of hip travel, so it finds lower ground before the walker topples. Default 0 = the path's own descent.",
+        |p| p.control.ext.step_down.rate),
+    real!("sdsink", "ext", "step-down sink σ", "", 0.0, 3.0, "eq. 23", true,
+        "Step-down sink: past X_n without a touchdown the hip-height reference sinks σ m per m of hip travel, so the support knee yields and the swing foot (whose leg reaches only a few cm below the support level) can find lower ground. Default 0 = eq. 23's reference.",
+        |p| p.control.ext.step_down.sink),
     real!("harc", "ext", "height arc k", "", 0.0, 1.0, "eq. 23", true,
         "Arc height reference: y_ref = y_hip^des − k (y_hip^des − √(y_hip^des² − x_hip²)), a fraction k of the arc a rigid leg carries the hip on, instead of eq. 23's level hip. The support leg then need not shorten in the first half of the stance, which unloads the foot (F_des at its clip) and lets it slip. Default 0 = level, the paper.",
         |p| p.control.ext.height_arc),
@@ -594,7 +604,7 @@ pub static PARAMS: &[Param] = &[
         |p| p.contact.geometry),
     // --- Terrain ---
     choice!("terrain", "terrain", "terrain", TerrainKind, "eq. 25", false,
-        "flat, eq25 = A·sin(round(ω x)), steps = seeded random plateaus, slope = constant incline.",
+        "flat, eq25 = A·sin(round(ω x)), steps = seeded random plateaus, slope = constant incline, drop = flat ground with one step of height droph (down; negative: up) at x = dropx, unseen by the controller.",
         |p| p.terrain.kind),
     real!("amp", "terrain", "A", "m", 0.0, 0.2, "eq. 25", false,
         "Eq. 25 amplitude; the roughness (peak-to-peak) is 2A. Paper: 0.01 m (2 cm).",
@@ -619,6 +629,12 @@ pub static PARAMS: &[Param] = &[
     real!("incline", "terrain", "incline β", "rad", -0.3, 0.3, "", false,
         "Base incline under the plateau profiles (eq25, steps): plateau tops become segments of slope tan β, risers stay vertical with their heights unchanged, so roughness and slope mix. Positive: uphill. 0 (default) is the level terrain of eq. 25.",
         |p| p.terrain.incline).shown_if(|p| matches!(p.terrain.kind, TerrainKind::Eq25 | TerrainKind::Steps)),
+    real!("dropx", "terrain", "drop x", "m", -1000.0, 1000.0, "", false,
+        "Drop: where the ground steps, m from the start (the first support foot at x = 0). Default 3 m: about the seventh step at 0.7 m/s, after the walk from rest has settled.",
+        |p| p.terrain.drop_x).slider(0.0, 10.0).shown_if(|p| p.terrain.kind == TerrainKind::Drop),
+    real!("droph", "terrain", "drop height", "m", -0.5, 0.5, "", false,
+        "Drop: how far the ground steps down at dropx (positive: down, negative: up), as a vertical riser the controller does not know of (a blind step). Default 0.1 m.",
+        |p| p.terrain.drop_height).shown_if(|p| p.terrain.kind == TerrainKind::Drop),
     // --- Body (Table 1) ---
     real!("mto", "body", "M_to", "kg", 0.1, 500.0, "Table 1", false, "Torso mass.", |p| p.body.torso.mass),
     real!("jto", "body", "J_to", "kg·m²", 1e-4, 50.0, "Table 1", false, "Torso inertia about its COM.", |p| p.body.torso.inertia),
