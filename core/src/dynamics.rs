@@ -17,6 +17,7 @@
 //! A push on the torso (a timed event or the tuner's mouse) adds `J_torᵀ F_ext` to the right-hand
 //! side ([`external_force`]); it is the only term beyond the paper's.
 
+use crate::lanes::{Lanes, Real};
 use crate::model::{absolute_rates, Model, Pose, NL, NQ};
 use nalgebra::{SMatrix, SVector};
 
@@ -178,7 +179,7 @@ pub fn forward_dynamics_at(
     f_st: [f64; 2],
     f_sw: [f64; 2],
 ) -> [f64; NQ] {
-    solve(model, pose, qd, tau, f_st, f_sw, None)
+    solve(model, &pose.sin, &pose.cos, qd, tau, f_st, f_sw, None)
 }
 
 /// [`forward_dynamics_at`] with an external force `f_ext` (world frame, N) on the torso's centre
@@ -193,7 +194,16 @@ pub fn forward_dynamics_pushed_at(
     f_sw: [f64; 2],
     f_ext: [f64; 2],
 ) -> [f64; NQ] {
-    solve(model, pose, qd, tau, f_st, f_sw, Some(f_ext))
+    solve(
+        model,
+        &pose.sin,
+        &pose.cos,
+        qd,
+        tau,
+        f_st,
+        f_sw,
+        Some((f_ext, true)),
+    )
 }
 
 /// An external force on the walker in eq. (1): `f` (world frame, N) applied at the torso's
@@ -204,14 +214,19 @@ pub fn forward_dynamics_pushed_at(
 /// solver skips it entirely, so runs without pushes keep every bit.
 #[inline]
 pub fn external_force(model: &Model, pose: &Pose, f: [f64; 2]) -> [f64; NQ] {
+    torso_force(&model.torso_com.0, &pose.sin, &pose.cos, f)
+}
+
+/// [`external_force`] from the torso COM's coefficients and the pose's sines and cosines, for
+/// one walker or the lanes of a batch.
+#[inline(always)]
+fn torso_force<R: Real>(c: &[R; NL], sn: &[R; NL], cs: &[R; NL], f: [R; 2]) -> [R; NQ] {
     // The torso COM is base + Σ_k c_k u(φ_k) with u(φ) = (−sin φ, cos φ), so ∂p/∂φ_k =
     // c_k (−cos φ_k, −sin φ_k), as for the swing foot in `applied_absolute`.
-    let c = &model.torso_com.0;
-    let mut g = [0.0; NQ];
-    g[0] = f[0];
+    let mut g = [f[0]; NQ];
     g[1] = f[1];
     for k in 0..NL {
-        g[k + 2] = c[k] * (-pose.cos[k] * f[0] - pose.sin[k] * f[1]);
+        g[k + 2] = c[k] * (-cs[k] * f[0] - sn[k] * f[1]);
     }
     g
 }
@@ -222,25 +237,175 @@ pub fn external_force_paper(model: &Model, q: &[f64; NQ], f: [f64; 2]) -> [f64; 
     to_paper_coordinates(&external_force(model, &pose, f))
 }
 
-/// Eq. (1) solved for `q̈`, with or without an external force on the torso (see the callers).
-#[inline(always)]
-fn solve(
-    model: &Model,
-    pose: &Pose,
-    qd: &[f64; NQ],
-    tau: &RoleTorques,
-    f_st: [f64; 2],
-    f_sw: [f64; 2],
-    f_ext: Option<[f64; 2]>,
-) -> [f64; NQ] {
-    let (sn, cs) = (&pose.sin, &pose.cos);
-    let phid = absolute_rates(qd);
-    let mut w2 = [0.0; NL];
-    for k in 0..NL {
-        w2[k] = phid[k] * phid[k];
+/// The constants of the body that eq. (1)'s solver reads: those of a [`Model`] for one walker,
+/// or of [`ModelLanes`] for the walkers of a batch, each lane its own body.
+pub trait BodyConsts<R: Real> {
+    /// Total mass, kg.
+    fn m_total(&self) -> R;
+    /// Gravitational acceleration, m/s².
+    fn gravity(&self) -> R;
+    /// `b_k` of [`Model::b`].
+    fn b(&self, k: usize) -> R;
+    /// `S_jk` of [`Model::s`].
+    fn s(&self, j: usize, k: usize) -> R;
+    /// `S_jk − b_j b_k / m` of [`Model::s_red`].
+    fn s_red(&self, j: usize, k: usize) -> R;
+    /// Link inertia `J_k`.
+    fn inertia(&self, k: usize) -> R;
+    /// The swing foot's coefficients ([`Model::foot_sw`]).
+    fn foot_sw(&self) -> [R; NL];
+    /// The torso COM's coefficients ([`Model::torso_com`]).
+    fn torso_com(&self) -> [R; NL];
+}
+
+impl BodyConsts<f64> for Model {
+    #[inline(always)]
+    fn m_total(&self) -> f64 {
+        self.m_total
     }
-    let mut cc = [[0.0; NL]; NL];
-    let mut ss = [[0.0; NL]; NL];
+    #[inline(always)]
+    fn gravity(&self) -> f64 {
+        self.body.gravity
+    }
+    #[inline(always)]
+    fn b(&self, k: usize) -> f64 {
+        self.b[k]
+    }
+    #[inline(always)]
+    fn s(&self, j: usize, k: usize) -> f64 {
+        self.s[j][k]
+    }
+    #[inline(always)]
+    fn s_red(&self, j: usize, k: usize) -> f64 {
+        self.s_red[j][k]
+    }
+    #[inline(always)]
+    fn inertia(&self, k: usize) -> f64 {
+        self.link_inertia[k]
+    }
+    #[inline(always)]
+    fn foot_sw(&self) -> [f64; NL] {
+        self.foot_sw.0
+    }
+    #[inline(always)]
+    fn torso_com(&self) -> [f64; NL] {
+        self.torso_com.0
+    }
+}
+
+/// The [`BodyConsts`] of `N` models side by side, lane `i` from the model of walker `i`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelLanes<const N: usize> {
+    m_total: Lanes<N>,
+    gravity: Lanes<N>,
+    b: [Lanes<N>; NL],
+    s: [[Lanes<N>; NL]; NL],
+    s_red: [[Lanes<N>; NL]; NL],
+    inertia: [Lanes<N>; NL],
+    foot_sw: [Lanes<N>; NL],
+    torso_com: [Lanes<N>; NL],
+}
+
+impl<const N: usize> ModelLanes<N> {
+    /// Every lane holding `model`.
+    pub fn new(model: &Model) -> Self {
+        let z = Lanes([0.0; N]);
+        let mut m = Self {
+            m_total: z,
+            gravity: z,
+            b: [z; NL],
+            s: [[z; NL]; NL],
+            s_red: [[z; NL]; NL],
+            inertia: [z; NL],
+            foot_sw: [z; NL],
+            torso_com: [z; NL],
+        };
+        for i in 0..N {
+            m.set(i, model);
+        }
+        m
+    }
+
+    /// Lane `i` takes `model`'s constants.
+    pub fn set(&mut self, i: usize, model: &Model) {
+        self.m_total.0[i] = model.m_total;
+        self.gravity.0[i] = model.body.gravity;
+        for j in 0..NL {
+            self.b[j].0[i] = model.b[j];
+            self.inertia[j].0[i] = model.link_inertia[j];
+            self.foot_sw[j].0[i] = model.foot_sw.0[j];
+            self.torso_com[j].0[i] = model.torso_com.0[j];
+            for k in 0..NL {
+                self.s[j][k].0[i] = model.s[j][k];
+                self.s_red[j][k].0[i] = model.s_red[j][k];
+            }
+        }
+    }
+}
+
+impl<const N: usize> BodyConsts<Lanes<N>> for ModelLanes<N> {
+    #[inline(always)]
+    fn m_total(&self) -> Lanes<N> {
+        self.m_total
+    }
+    #[inline(always)]
+    fn gravity(&self) -> Lanes<N> {
+        self.gravity
+    }
+    #[inline(always)]
+    fn b(&self, k: usize) -> Lanes<N> {
+        self.b[k]
+    }
+    #[inline(always)]
+    fn s(&self, j: usize, k: usize) -> Lanes<N> {
+        self.s[j][k]
+    }
+    #[inline(always)]
+    fn s_red(&self, j: usize, k: usize) -> Lanes<N> {
+        self.s_red[j][k]
+    }
+    #[inline(always)]
+    fn inertia(&self, k: usize) -> Lanes<N> {
+        self.inertia[k]
+    }
+    #[inline(always)]
+    fn foot_sw(&self) -> [Lanes<N>; NL] {
+        self.foot_sw
+    }
+    #[inline(always)]
+    fn torso_com(&self) -> [Lanes<N>; NL] {
+        self.torso_com
+    }
+}
+
+/// Paper eq. (1) solved for `q̈`, for one walker or the lanes of a batch: the joint torques
+/// `tau` (role order), the foot forces (world frame, N) and, where `f_ext`'s mask is set, an
+/// external force on the torso COM ([`external_force`]), at the configuration whose absolute
+/// angles have sines `sn` and cosines `cs`, with rates `qd`. The base acceleration is eliminated
+/// (a 2×2 block `m I`) and the remaining 5×5 system, the COM-frame inertia, is solved by LDLᵀ.
+/// One fixed sequence of operations, the same in every lane.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn solve<R: Real, B: BodyConsts<R>>(
+    model: &B,
+    sn: &[R; NL],
+    cs: &[R; NL],
+    qd: &[R; NQ],
+    tau: &[R; 4],
+    f_st: [R; 2],
+    f_sw: [R; 2],
+    f_ext: Option<([R; 2], R::Mask)>,
+) -> [R; NQ] {
+    // Absolute rates (the map of `absolute_rates`) and their squares.
+    let mut phid = [qd[2]; NL];
+    for k in 1..NL {
+        phid[k] = phid[k - 1] + qd[k + 2];
+    }
+    let w2 = phid.map(|w| w * w);
+    // cos(φj − φk) and sin(φj − φk) for j > k; sin is antisymmetric, cos(0) = 1, sin(0) = 0.
+    let zero = R::splat(0.0);
+    let mut cc = [[R::splat(1.0); NL]; NL];
+    let mut ss = [[zero; NL]; NL];
     for j in 0..NL {
         for k in 0..j {
             let c = cs[j] * cs[k] + sn[j] * sn[k];
@@ -250,57 +415,60 @@ fn solve(
             ss[j][k] = s;
             ss[k][j] = -s;
         }
-        cc[j][j] = 1.0;
     }
-    let g = model.body.gravity;
-    let m = model.m_total;
-    let b = &model.b;
+    let g = model.gravity();
+    let m = model.m_total();
     // r = Bᵀτ + Jᵀ F − h, in absolute coordinates.
     let fx = f_st[0] + f_sw[0];
     let fy = f_st[1] + f_sw[1];
     let mut rx = fx;
     let mut ry = fy - m * g;
-    let mut r = [0.0; NL];
-    let csw = &model.foot_sw.0;
+    let mut r = [zero; NL];
+    let csw = model.foot_sw();
     for j in 0..NL {
-        let mut hj = -g * b[j] * sn[j];
+        let bj = model.b(j);
+        let mut hj = -g * bj * sn[j];
         for k in 0..NL {
-            hj += model.s[j][k] * ss[j][k] * w2[k];
+            hj = hj + model.s(j, k) * ss[j][k] * w2[k];
         }
-        rx -= b[j] * sn[j] * w2[j];
-        ry += b[j] * cs[j] * w2[j];
+        rx = rx - bj * sn[j] * w2[j];
+        ry = ry + bj * cs[j] * w2[j];
         r[j] = csw[j] * (-cs[j] * f_sw[0] - sn[j] * f_sw[1]) - hj;
     }
-    r[0] -= tau[0];
-    r[1] += tau[0] - tau[1];
-    r[2] += tau[1] - tau[2];
-    r[3] += tau[2] - tau[3];
-    r[4] += tau[3];
-    if let Some(f) = f_ext {
-        let g = external_force(model, pose, f);
-        rx += g[0];
-        ry += g[1];
+    r[0] = r[0] - tau[0];
+    r[1] = r[1] + (tau[0] - tau[1]);
+    r[2] = r[2] + (tau[1] - tau[2]);
+    r[3] = r[3] + (tau[2] - tau[3]);
+    r[4] = r[4] + tau[3];
+    if let Some((f, mask)) = f_ext {
+        let e = torso_force(&model.torso_com(), sn, cs, f);
+        rx = R::select(mask, rx + e[0], rx);
+        ry = R::select(mask, ry + e[1], ry);
         for j in 0..NL {
-            r[j] += g[j + 2];
+            r[j] = R::select(mask, r[j] + e[j + 2], r[j]);
         }
     }
-    // Eliminate the base: m a = r_xy − A φ̈ with A = [−b cos φ; −b sin φ].
-    let inv_m = 1.0 / m;
-    let mut mr = [[0.0; NL]; NL];
-    let mut rhs = [0.0; NL];
+    // Eliminate the base: m a = r_xy − A φ̈ with A = [−b cos φ; −b sin φ]. The solver reads the
+    // lower triangle of the reduced inertia only.
+    let inv_m = R::splat(1.0) / m;
+    let mut mr = [[zero; NL]; NL];
+    let mut rhs = [zero; NL];
     for j in 0..NL {
-        rhs[j] = r[j] + b[j] * (cs[j] * rx + sn[j] * ry) * inv_m;
-        for k in 0..NL {
-            mr[j][k] = model.s_red[j][k] * cc[j][k];
+        let bj = model.b(j);
+        rhs[j] = r[j] + bj * (cs[j] * rx + sn[j] * ry) * inv_m;
+        for k in 0..j {
+            mr[j][k] = model.s_red(j, k) * cc[j][k];
         }
-        mr[j][j] += model.link_inertia[j];
+        // cos(0) = 1: the diagonal is S_red,jj exactly.
+        mr[j][j] = model.s_red(j, j) + model.inertia(j);
     }
     let phidd = solve_spd5(&mr, &rhs);
     let mut ax = rx;
     let mut ay = ry;
     for k in 0..NL {
-        ax += b[k] * cs[k] * phidd[k];
-        ay += b[k] * sn[k] * phidd[k];
+        let bk = model.b(k);
+        ax = ax + bk * cs[k] * phidd[k];
+        ay = ay + bk * sn[k] * phidd[k];
     }
     [
         ax * inv_m,
@@ -313,44 +481,45 @@ fn solve(
     ]
 }
 
-/// Solves `A x = b` for a symmetric positive definite 5×5 `A` by LDLᵀ (no square roots, fixed
-/// operation order, so the result is the same bits on every target).
-#[inline]
-fn solve_spd5(a: &[[f64; NL]; NL], b: &[f64; NL]) -> [f64; NL] {
-    // l[i][k]·d[k] is kept in ld to save a multiplication in the inner loops.
-    let mut l = [[0.0; NL]; NL];
-    let mut ld = [[0.0; NL]; NL];
-    let mut inv_d = [0.0; NL];
-    for j in 0..NL {
-        let mut dj = a[j][j];
-        for k in 0..j {
-            dj -= l[j][k] * ld[j][k];
-        }
-        inv_d[j] = 1.0 / dj;
-        for i in (j + 1)..NL {
-            let mut v = a[i][j];
-            for k in 0..j {
-                v -= ld[i][k] * l[j][k];
-            }
-            ld[i][j] = v;
-            l[i][j] = v * inv_d[j];
-        }
-    }
-    let mut y = *b;
-    for i in 0..NL {
-        for k in 0..i {
-            y[i] -= l[i][k] * y[k];
-        }
-    }
-    for i in 0..NL {
-        y[i] *= inv_d[i];
-    }
-    for i in (0..NL).rev() {
-        for k in (i + 1)..NL {
-            y[i] -= l[k][i] * y[k];
-        }
-    }
-    y
+/// Solves `A x = b` for a symmetric positive definite 5×5 `A` (its lower triangle is read) by
+/// LDLᵀ: no square roots, one fixed order of operations, so the result is the same bits on
+/// every target and in every lane. Written out in full so that every entry stays in a register.
+#[inline(always)]
+fn solve_spd5<R: Real>(a: &[[R; NL]; NL], b: &[R; NL]) -> [R; NL] {
+    let one = R::splat(1.0);
+    // Column 0: ld = l·d (kept to save a multiplication in the later columns).
+    let i0 = one / a[0][0];
+    let (ld10, ld20, ld30, ld40) = (a[1][0], a[2][0], a[3][0], a[4][0]);
+    let (l10, l20, l30, l40) = (ld10 * i0, ld20 * i0, ld30 * i0, ld40 * i0);
+    // Column 1.
+    let i1 = one / (a[1][1] - l10 * ld10);
+    let ld21 = a[2][1] - ld20 * l10;
+    let ld31 = a[3][1] - ld30 * l10;
+    let ld41 = a[4][1] - ld40 * l10;
+    let (l21, l31, l41) = (ld21 * i1, ld31 * i1, ld41 * i1);
+    // Column 2.
+    let i2 = one / (a[2][2] - l20 * ld20 - l21 * ld21);
+    let ld32 = a[3][2] - ld30 * l20 - ld31 * l21;
+    let ld42 = a[4][2] - ld40 * l20 - ld41 * l21;
+    let (l32, l42) = (ld32 * i2, ld42 * i2);
+    // Column 3.
+    let i3 = one / (a[3][3] - l30 * ld30 - l31 * ld31 - l32 * ld32);
+    let ld43 = a[4][3] - ld40 * l30 - ld41 * l31 - ld42 * l32;
+    let l43 = ld43 * i3;
+    // Column 4.
+    let i4 = one / (a[4][4] - l40 * ld40 - l41 * ld41 - l42 * ld42 - l43 * ld43);
+    // L y = b, then D, then Lᵀ x = y.
+    let y0 = b[0];
+    let y1 = b[1] - l10 * y0;
+    let y2 = b[2] - l20 * y0 - l21 * y1;
+    let y3 = b[3] - l30 * y0 - l31 * y1 - l32 * y2;
+    let y4 = b[4] - l40 * y0 - l41 * y1 - l42 * y2 - l43 * y3;
+    let x4 = y4 * i4;
+    let x3 = y3 * i3 - l43 * x4;
+    let x2 = y2 * i2 - l32 * x3 - l42 * x4;
+    let x1 = y1 * i1 - l21 * x2 - l31 * x3 - l41 * x4;
+    let x0 = y0 * i0 - l10 * x1 - l20 * x2 - l30 * x3 - l40 * x4;
+    [x0, x1, x2, x3, x4]
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //! No I/O, no UI, no threads, no platform-dependent floating point: every transcendental
 //! function comes from `libm`, so the same inputs give the same bits natively and in
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
-//! `error` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
+//! `error`, `lanes` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
 //! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
 //! `sweep`, `timeline` → `analysis`.
 #![forbid(unsafe_code)]
@@ -19,6 +19,7 @@ pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod events;
+pub mod lanes;
 pub mod metrics;
 pub mod model;
 pub mod preset;

@@ -12,9 +12,10 @@
 //! good value and [`Sim::step`] returns the reason.
 
 use crate::contact::{self, ContactEval, ContactParams, FootContact};
-use crate::dynamics::{forward_dynamics_at, forward_dynamics_pushed_at, RoleTorques};
+use crate::dynamics::{solve, BodyConsts, RoleTorques};
+use crate::lanes::Real;
 use crate::error::Error;
-use crate::model::{absolute_rates, Model, Pose, Side, NQ};
+use crate::model::{absolute_rates, Model, Pose, Side, NL, NQ};
 use crate::terrain::Terrain;
 use serde::{Deserialize, Serialize};
 
@@ -248,7 +249,14 @@ impl Sim {
                 message: "must be finite".into(),
             });
         }
-        let data = derive(&model, &terrain, &contact, &state);
+        let data = Data {
+            pose: Pose::new(&state.q),
+            contact_st: ContactEval::default(),
+            contact_sw: ContactEval::default(),
+            foot_sw: [0.0; 2],
+            foot_sw_vel: [0.0; 2],
+            qdd: [0.0; NQ],
+        };
         let mut sim = Self {
             model,
             terrain,
@@ -259,6 +267,7 @@ impl Sim {
             torques: JointTorques::default(),
             external: None,
         };
+        sim.derive();
         sim.adopt_faces();
         Ok(sim)
     }
@@ -295,23 +304,34 @@ impl Sim {
         let saved = self.state;
         let tau = self.torques.to_roles(self.state.support);
         let dt = self.params.dt;
-        let s = self.state;
         match self.params.integrator {
             Integrator::SemiImplicitEuler => {
-                let d = self.derivatives_cached(&tau);
-                self.data.qdd = d.qdd;
+                let d = &self.data;
                 let st = &mut self.state;
-                for i in 0..NQ {
-                    st.qd[i] = s.qd[i] + dt * d.qdd[i];
-                    st.q[i] = s.q[i] + dt * st.qd[i];
-                }
-                st.contact_st.u = s.contact_st.u + dt * d.u_st;
-                st.contact_sw.u = s.contact_sw.u + dt * d.u_sw;
+                let mut u = [st.contact_st.u, st.contact_sw.u];
+                let qdd = euler(
+                    &self.model,
+                    EulerInput {
+                        sin: &d.pose.sin,
+                        cos: &d.pose.cos,
+                        tau: &tau,
+                        f_st: d.contact_st.force,
+                        f_sw: d.contact_sw.force,
+                        u_dot: [d.contact_st.u_dot, d.contact_sw.u_dot],
+                        f_ext: self.external.map(|f| (f, true)),
+                        dt,
+                    },
+                    &mut st.q,
+                    &mut st.qd,
+                    &mut u,
+                );
+                [st.contact_st.u, st.contact_sw.u] = u;
+                self.finish_step(&saved, qdd)
             }
             Integrator::Rk4 => {
+                let s = &saved;
                 let k1 = self.derivatives_cached(&tau);
-                self.data.qdd = k1.qdd;
-                let y0 = Y::of(&s);
+                let y0 = Y::of(s);
                 let y1 = y0.advance(&y0, &k1, 0.5 * dt);
                 let k2 = self.derivatives(&y1, &tau);
                 let y2 = y0.advance(&y1, &k2, 0.5 * dt);
@@ -329,18 +349,26 @@ impl Sim {
                     s.contact_st.u + w * (k1.u_st + 2.0 * k2.u_st + 2.0 * k3.u_st + k4.u_st);
                 st.contact_sw.u =
                     s.contact_sw.u + w * (k1.u_sw + 2.0 * k2.u_sw + 2.0 * k3.u_sw + k4.u_sw);
+                self.finish_step(&saved, k1.qdd)
             }
         }
-        self.state.time = s.time + dt;
+    }
+
+    /// Stage 3 after the integration has written the new state: the time, then the new state's
+    /// data and events, or the refusal of a step that diverged (the state goes back to `saved`).
+    #[inline]
+    fn finish_step(&mut self, saved: &State, qdd: [f64; NQ]) -> Result<StepEvent, Divergence> {
+        let time = saved.time + self.params.dt;
+        self.state.time = time;
         match self.post_step() {
-            Ok(ev) => Ok(ev),
+            Ok(ev) => {
+                self.data.qdd = qdd;
+                Ok(ev)
+            }
             Err(reason) => {
-                self.state = saved;
-                self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
-                Err(Divergence {
-                    time: s.time + dt,
-                    reason,
-                })
+                self.state = *saved;
+                self.derive();
+                Err(Divergence { time, reason })
             }
         }
     }
@@ -387,8 +415,8 @@ impl Sim {
         }
     }
 
-    /// Eq. (1) for `q̈`, with the external force when there is one (branching rather than adding
-    /// a zero force keeps every bit of an unpushed run).
+    /// Eq. (1) for `q̈`, with the external force when there is one (without one the solver
+    /// skips the term, which keeps every bit of an unpushed run).
     #[inline]
     fn dynamics(
         &self,
@@ -398,16 +426,42 @@ impl Sim {
         f_st: [f64; 2],
         f_sw: [f64; 2],
     ) -> [f64; NQ] {
-        match self.external {
-            None => forward_dynamics_at(&self.model, pose, qd, tau, f_st, f_sw),
-            Some(f) => forward_dynamics_pushed_at(&self.model, pose, qd, tau, f_st, f_sw, f),
-        }
+        let f_ext = self.external.map(|f| (f, true));
+        solve(&self.model, &pose.sin, &pose.cos, qd, tau, f_st, f_sw, f_ext)
+    }
+
+    /// Recomputes the derived data of the current state in place (pose, both contacts, the
+    /// swing foot), keeping the last step's accelerations.
+    fn derive(&mut self) {
+        let s = &self.state;
+        let d = &mut self.data;
+        d.pose = Pose::new(&s.q);
+        let base_vel = [s.qd[0], s.qd[1]];
+        d.foot_sw = d.pose.point(&self.model.foot_sw);
+        d.foot_sw_vel =
+            d.pose
+                .point_velocity(&self.model.foot_sw, base_vel, &absolute_rates(&s.qd));
+        // Written in place (each evaluation is a few hundred bytes).
+        d.contact_st = contact::evaluate(
+            &self.contact,
+            &self.terrain,
+            d.pose.base,
+            base_vel,
+            &s.contact_st,
+        );
+        d.contact_sw = contact::evaluate(
+            &self.contact,
+            &self.terrain,
+            d.foot_sw,
+            d.foot_sw_vel,
+            &s.contact_sw,
+        );
     }
 
     /// Stage 3 of the pipeline (see the module docs).
     fn post_step(&mut self) -> Result<StepEvent, String> {
         check_finite(&self.state)?;
-        self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
+        self.derive();
         self.adopt_faces();
         for (name, c) in [
             ("support", &self.data.contact_st),
@@ -479,7 +533,7 @@ impl Sim {
         ];
         std::mem::swap(&mut s.contact_st, &mut s.contact_sw);
         s.support = s.support.other();
-        self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
+        self.derive();
         self.state.swing_airborne = !self.data.contact_sw.in_contact;
     }
 }
@@ -513,6 +567,50 @@ impl Y {
         y.u_sw += h * k.u_sw;
         y
     }
+}
+
+/// What stages 1–2 of a semi-implicit Euler step read besides the state: the pose's sines and
+/// cosines, the torques held (role order), the foot forces and deformation rates of the last
+/// contact evaluation, the push on the torso (where its mask is set) and the step.
+pub struct EulerInput<'a, R: Real> {
+    /// sin φ_k.
+    pub sin: &'a [R; NL],
+    /// cos φ_k.
+    pub cos: &'a [R; NL],
+    /// Joint torques, role order.
+    pub tau: &'a [R; 4],
+    /// Force on the support foot, N.
+    pub f_st: [R; 2],
+    /// Force on the swing foot, N.
+    pub f_sw: [R; 2],
+    /// Rates of the two ground deformations, m/s.
+    pub u_dot: [R; 2],
+    /// External force on the torso COM and the lanes it acts in.
+    pub f_ext: Option<([R; 2], R::Mask)>,
+    /// Step, s.
+    pub dt: R,
+}
+
+/// Stages 1–2 of the semi-implicit Euler step, for one walker or the lanes of a batch: eq. (1)
+/// for `q̈` at the cached pose and contact forces, then velocities first and positions with the
+/// new velocities, `q̇ += dt q̈`, `q += dt q̇`, `u += dt u̇`. Returns `q̈`.
+#[inline(always)]
+pub fn euler<R: Real, B: BodyConsts<R>>(
+    model: &B,
+    x: EulerInput<'_, R>,
+    q: &mut [R; NQ],
+    qd: &mut [R; NQ],
+    u: &mut [R; 2],
+) -> [R; NQ] {
+    let qdd = solve(model, x.sin, x.cos, qd, x.tau, x.f_st, x.f_sw, x.f_ext);
+    for i in 0..NQ {
+        qd[i] = qd[i] + x.dt * qdd[i];
+        q[i] = q[i] + x.dt * qd[i];
+    }
+    for k in 0..2 {
+        u[k] = u[k] + x.dt * x.u_dot[k];
+    }
+    qdd
 }
 
 fn check_finite(s: &State) -> Result<(), String> {
@@ -553,27 +651,6 @@ fn contacts(
     let c_st = contact::evaluate(params, terrain, pose.base, base_vel, st);
     let c_sw = contact::evaluate(params, terrain, p_sw, v_sw, sw);
     (c_st, c_sw, p_sw, v_sw)
-}
-
-fn derive(model: &Model, terrain: &Terrain, params: &ContactParams, s: &State) -> Data {
-    let pose = Pose::new(&s.q);
-    let (c_st, c_sw, p_sw, v_sw) = contacts(
-        model,
-        terrain,
-        params,
-        &pose,
-        &s.qd,
-        &s.contact_st,
-        &s.contact_sw,
-    );
-    Data {
-        pose,
-        contact_st: c_st,
-        contact_sw: c_sw,
-        foot_sw: p_sw,
-        foot_sw_vel: v_sw,
-        qdd: [0.0; NQ],
-    }
 }
 
 #[cfg(test)]

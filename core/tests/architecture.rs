@@ -6,7 +6,7 @@ use std::path::Path;
 
 /// The core's modules, lowest first; modules in one entry do not import each other.
 const LAYERS: &[&[&str]] = &[
-    &["error"],
+    &["error", "lanes"],
     &["model"],
     &["dynamics"],
     &["terrain"],
