@@ -7,12 +7,13 @@
 //! function comes from `libm`, so the same inputs give the same bits natively and in
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
 //! `error`, `lanes` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
-//! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
+//! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `batch` → `compare`, `scenarios`,
 //! `sweep`, `timeline` → `analysis`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod batch;
 pub mod compare;
 pub mod contact;
 pub mod control;

@@ -430,7 +430,11 @@ impl Model {
 
     /// Kinetic, potential (zero at y = 0) and total energy, J.
     pub fn energy(&self, q: &[f64; NQ], qd: &[f64; NQ]) -> Energy {
-        let pose = Pose::new(q);
+        self.energy_at(&Pose::new(q), qd)
+    }
+
+    /// [`Model::energy`] at an already evaluated pose (a walk's samples reuse the step's).
+    pub fn energy_at(&self, pose: &Pose, qd: &[f64; NQ]) -> Energy {
         let phid = absolute_rates(qd);
         let base_vel = [qd[0], qd[1]];
         let g = self.body.gravity;

@@ -191,6 +191,12 @@ impl Run {
         if self.walker.fallen() {
             return None;
         }
+        self.apply_due_events();
+        self.walker.advance()
+    }
+
+    /// The events due at the next sample, applied (the part of a period before the walker's).
+    pub(crate) fn apply_due_events(&mut self) {
         let live = &mut self.live;
         let changed =
             self.schedule
@@ -205,12 +211,26 @@ impl Run {
         if changed {
             self.live.apply_live(&mut self.walker);
         }
-        self.walker.advance()
+    }
+
+    /// The walk, without its events.
+    pub fn into_walker(self) -> Walker {
+        self.walker
+    }
+
+    /// The walk, to change (the batch's stepping).
+    pub(crate) fn walker_mut(&mut self) -> &mut Walker {
+        &mut self.walker
+    }
+
+    /// The control sample a run to `t_end` stops before (as [`Run::run_until`] counts).
+    pub fn end_sample(&self, t_end: f64) -> u64 {
+        libm::round(t_end / self.walker.setup.control.control_dt) as u64
     }
 
     /// Runs until `t_end` or a fall, handing each sample to `sink`.
     pub fn run_until(&mut self, t_end: f64, mut sink: impl FnMut(&Sample)) {
-        let n_end = libm::round(t_end / self.walker.setup.control.control_dt) as u64;
+        let n_end = self.end_sample(t_end);
         while self.walker.samples() < n_end {
             match self.advance() {
                 Some(s) => sink(&s),

@@ -12,8 +12,8 @@
 //! good value and [`Sim::step`] returns the reason.
 
 use crate::contact::{self, ContactEval, ContactParams, FootContact};
-use crate::dynamics::{solve, BodyConsts, RoleTorques};
-use crate::lanes::Real;
+use crate::dynamics::{solve, BodyConsts, ModelLanes, RoleTorques};
+use crate::lanes::{Lanes, Real};
 use crate::error::Error;
 use crate::model::{absolute_rates, Model, Pose, Side, NL, NQ};
 use crate::terrain::Terrain;
@@ -538,6 +538,103 @@ impl Sim {
     }
 }
 
+/// Advances the walkers of a batch by one step each, as [`Sim::step`] advances one: stages 1–2
+/// of the semi-implicit Euler walkers in lanes (eq. 1 and the integration, one lane per walker,
+/// `body` holding lane `i`'s model), then stage 3 for each. Lane `i`'s result is what `step`
+/// would have returned for `sims[i]`, bit for bit; `None` lanes are skipped (and so are their
+/// results). An RK4 walker takes its own scalar step.
+pub fn step_lanes<const N: usize>(
+    body: &ModelLanes<N>,
+    sims: [Option<&mut Sim>; N],
+) -> [Option<Result<StepEvent, Divergence>>; N] {
+    let mut out = [const { None }; N];
+    let mut sims = sims;
+    let z = Lanes([0.0; N]);
+    let (mut sn, mut cs) = ([z; NL], [z; NL]);
+    let (mut q, mut qd, mut tau) = ([z; NQ], [z; NQ], [z; 4]);
+    let (mut f_st, mut f_sw, mut u, mut u_dot) = ([z; 2], [z; 2], [z; 2], [z; 2]);
+    let (mut dt, mut f_ext, mut pushed) = (z, [z; 2], [false; N]);
+    let mut filled = [false; N];
+    for (i, slot) in sims.iter_mut().enumerate() {
+        let Some(sim) = slot else { continue };
+        if sim.params.integrator != Integrator::SemiImplicitEuler {
+            out[i] = Some(sim.step());
+            *slot = None;
+            continue;
+        }
+        let (st, d) = (&sim.state, &sim.data);
+        let t = sim.torques.to_roles(st.support);
+        for k in 0..NL {
+            sn[k].0[i] = d.pose.sin[k];
+            cs[k].0[i] = d.pose.cos[k];
+        }
+        for k in 0..NQ {
+            q[k].0[i] = st.q[k];
+            qd[k].0[i] = st.qd[k];
+        }
+        for k in 0..4 {
+            tau[k].0[i] = t[k];
+        }
+        for k in 0..2 {
+            f_st[k].0[i] = d.contact_st.force[k];
+            f_sw[k].0[i] = d.contact_sw.force[k];
+            f_ext[k].0[i] = sim.external.map_or(0.0, |f| f[k]);
+        }
+        u[0].0[i] = st.contact_st.u;
+        u[1].0[i] = st.contact_sw.u;
+        u_dot[0].0[i] = d.contact_st.u_dot;
+        u_dot[1].0[i] = d.contact_sw.u_dot;
+        dt.0[i] = sim.params.dt;
+        pushed[i] = sim.external.is_some();
+        filled[i] = true;
+    }
+    let Some(first) = filled.iter().position(|&f| f) else {
+        return out;
+    };
+    // Idle lanes compute a copy of a walker's step (well-conditioned numbers), then are dropped.
+    for i in (0..N).filter(|&i| !filled[i]) {
+        for v in sn.iter_mut().chain(cs.iter_mut()).chain(q.iter_mut()) {
+            v.0[i] = v.0[first];
+        }
+        for v in qd.iter_mut().chain(tau.iter_mut()).chain(f_st.iter_mut()) {
+            v.0[i] = v.0[first];
+        }
+        for v in f_sw.iter_mut().chain(u.iter_mut()).chain(u_dot.iter_mut()) {
+            v.0[i] = v.0[first];
+        }
+        dt.0[i] = dt.0[first];
+    }
+    let qdd = euler(
+        body,
+        EulerInput {
+            sin: &sn,
+            cos: &cs,
+            tau: &tau,
+            f_st,
+            f_sw,
+            u_dot,
+            f_ext: pushed.contains(&true).then_some((f_ext, pushed)),
+            dt,
+        },
+        &mut q,
+        &mut qd,
+        &mut u,
+    );
+    for (i, slot) in sims.iter_mut().enumerate() {
+        let Some(sim) = slot else { continue };
+        let saved = sim.state;
+        let st = &mut sim.state;
+        for k in 0..NQ {
+            st.q[k] = q[k].0[i];
+            st.qd[k] = qd[k].0[i];
+        }
+        st.contact_st.u = u[0].0[i];
+        st.contact_sw.u = u[1].0[i];
+        out[i] = Some(sim.finish_step(&saved, qdd.map(|a| a.0[i])));
+    }
+    out
+}
+
 /// Integrated variables, for the RK4 stages.
 #[derive(Clone, Copy)]
 struct Y {
@@ -614,6 +711,15 @@ pub fn euler<R: Real, B: BodyConsts<R>>(
 }
 
 fn check_finite(s: &State) -> Result<(), String> {
+    // One pass without branches for the usual case (`abs() <= limit` is false for NaN too); the
+    // offender is looked for only when there is one.
+    let fine = s.q.iter().fold(true, |ok, v| ok & (v.abs() <= MAX_POSITION))
+        & s.qd.iter().fold(true, |ok, v| ok & (v.abs() <= MAX_RATE))
+        & s.contact_st.u.is_finite()
+        & s.contact_sw.u.is_finite();
+    if fine {
+        return Ok(());
+    }
     const NAMES: [&str; NQ] = ["x_c", "y_c", "θst0", "θst1", "θst2", "θsw2", "θsw1"];
     for i in 0..NQ {
         if !s.q[i].is_finite() || s.q[i].abs() > MAX_POSITION {
@@ -629,10 +735,7 @@ fn check_finite(s: &State) -> Result<(), String> {
             ));
         }
     }
-    if !s.contact_st.u.is_finite() || !s.contact_sw.u.is_finite() {
-        return Err("ground deformation became non-finite (numerical divergence)".into());
-    }
-    Ok(())
+    Err("ground deformation became non-finite (numerical divergence)".into())
 }
 
 fn contacts(

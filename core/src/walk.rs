@@ -11,7 +11,7 @@ use crate::error::Error;
 use crate::metrics::{Metrics, Summary};
 use crate::model::{BodyParams, Model, Side, NL, NQ, TABLE2_ANGLES};
 use crate::sample::Sample;
-use crate::sim::{JointTorques, Sim, SimParams, State, StepEvent};
+use crate::sim::{Divergence, JointTorques, Sim, SimParams, State, StepEvent};
 use crate::terrain::Terrain;
 use crate::trace::TraceHash;
 use serde::{Deserialize, Serialize};
@@ -234,6 +234,26 @@ impl Walker {
     /// [`Walker::advance`], calling `on_step` after every physics step of the period (for
     /// studies at the physics step's resolution: impacts, impulses).
     pub fn advance_observed(&mut self, mut on_step: impl FnMut(&Sim, StepEvent)) -> Option<Sample> {
+        let sample = self.begin_period()?;
+        for _ in 0..self.substeps {
+            let step = self.sim.step();
+            match self.after_step(step) {
+                Some(ev) => on_step(&self.sim, ev),
+                None => break,
+            }
+        }
+        self.end_period(sample);
+        Some(sample)
+    }
+
+    /// Physics steps per control period.
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+
+    /// The start of a control period (the part before its physics steps): the controller's
+    /// torques from the sensors, the sample with its hash and metrics. `None` once fallen.
+    pub(crate) fn begin_period(&mut self) -> Option<Sample> {
         if self.fallen() {
             return None;
         }
@@ -250,22 +270,30 @@ impl Walker {
         let sample = self.sample(&sensors);
         self.hash.add_sample(&sample, &self.sim.state);
         self.metrics.on_sample(&sample, &self.sim);
-        for _ in 0..self.substeps {
-            match self.sim.step() {
-                Ok(ev) => {
-                    self.metrics
-                        .on_physics_step(&self.sim, ev == StepEvent::Touchdown);
-                    on_step(&self.sim, ev);
-                }
-                Err(div) => {
-                    self.status = Status::Fallen {
-                        time: div.time,
-                        reason: format!("numerical divergence: {}", div.reason),
-                    };
-                    break;
-                }
+        Some(sample)
+    }
+
+    /// One physics step of the period taken: its metrics, and the event for an observer; a
+    /// refused step is a fall (`None`: the period's remaining steps are not taken).
+    pub(crate) fn after_step(&mut self, step: Result<StepEvent, Divergence>) -> Option<StepEvent> {
+        match step {
+            Ok(ev) => {
+                self.metrics
+                    .on_physics_step(&self.sim, ev == StepEvent::Touchdown);
+                Some(ev)
+            }
+            Err(div) => {
+                self.status = Status::Fallen {
+                    time: div.time,
+                    reason: format!("numerical divergence: {}", div.reason),
+                };
+                None
             }
         }
+    }
+
+    /// The end of a control period: the fall criteria on the state reached.
+    pub(crate) fn end_period(&mut self, sample: Sample) {
         if !self.fallen() {
             if let Some(reason) = self.fall_check() {
                 self.status = Status::Fallen {
@@ -275,7 +303,6 @@ impl Walker {
             }
         }
         self.last = Some(sample);
-        Some(sample)
     }
 
     /// Runs until `t_end` or a fall, handing each sample to `sink`.
@@ -314,7 +341,8 @@ impl Walker {
             hip_vel,
             torso: sensors.torso,
             torso_rate: sensors.torso_rate,
-            energy: self.sim.model.energy(&s.q, &s.qd).total,
+            // The cached pose is the state's (every step re-derives it).
+            energy: self.sim.model.energy_at(&d.pose, &s.qd).total,
             f_ext: self.sim.external_force(),
         }
     }

@@ -19,6 +19,7 @@ const LAYERS: &[&[&str]] = &[
     &["events"],
     &["preset"],
     &["run"],
+    &["batch"],
     &["compare", "scenarios", "sweep", "timeline"],
     &["analysis"],
 ];

@@ -6,6 +6,7 @@
 //! To see the current values after a deliberate change:
 //! `cargo test --release -p biped-core --test pinned -- --nocapture`.
 
+use biped_core::batch;
 use biped_core::preset::{parse_link, BUILTINS};
 use biped_core::run::Run;
 use biped_core::trace::{csv_header, csv_row};
@@ -137,6 +138,28 @@ fn other_links_keep_their_trajectories() {
         println!("    (\"{link}\", \"{hash}\", \"{csv}\"),");
         if *h != hash || *c != csv {
             failures.push(format!("{link}: {hash} / {csv}, pinned {h} / {c}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every pin again, walked together through the batch ([`batch::walk_many`], lanes refilled as
+/// walks end): each lane's trace hash and `trace.csv` are the single walk's pins, bit for bit.
+#[test]
+fn batched_walks_keep_the_pinned_trajectories() {
+    let pins: Vec<_> = PINS.iter().chain(LINK_PINS).collect();
+    let jobs: Vec<_> = pins
+        .iter()
+        .map(|(link, _, _)| (parse_link(link).preset, 20.0))
+        .collect();
+    let mut csv: Vec<String> = pins.iter().map(|_| csv_header()).collect();
+    let walks = batch::walk_many(&jobs, |i, s| csv_row(&mut csv[i], s));
+    let mut failures = Vec::new();
+    for (((link, h, c), w), text) in pins.iter().zip(walks).zip(&csv) {
+        let hash = format!("{:016x}", w.unwrap().trace_hash());
+        let digest = format!("{:016x}", fnv(text.as_bytes()));
+        if hash != *h || digest != *c {
+            failures.push(format!("{link}: batched {hash} / {digest}, pinned {h} / {c}"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
