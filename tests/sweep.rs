@@ -79,6 +79,21 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
     let png = read(&single.join("map.png"));
     assert_eq!(&png[1..4], b"PNG");
 
+    // The CLI walks its runs in batches (biped_core::batch): the rows are, byte for byte, those
+    // of the runs walked one at a time (Sweep::run, the scalar path).
+    let info: serde_json::Value =
+        serde_json::from_slice(&read(&single.join("sweep.json"))).unwrap();
+    let def: biped_core::sweep::SweepDef =
+        serde_json::from_value(info["definition"].clone()).unwrap();
+    let def_sweep = biped_core::sweep::Sweep::new(&def).unwrap();
+    let scalar: String = (0..def_sweep.runs())
+        .map(|r| serde_json::to_string(&def_sweep.run(r)).unwrap() + "\n")
+        .collect();
+    assert_eq!(
+        text, scalar,
+        "batched rows differ from the runs walked one at a time"
+    );
+
     // One thread gives the same bytes as two.
     let one = tmp("one");
     sweep(&one, &["--jobs", "1"], &[]);

@@ -15,7 +15,7 @@
 //! On flat ground the normal is vertical and this is eq. (2) as printed (x is `u`, y is `d`).
 
 use crate::error::Error;
-use crate::terrain::{ContactGeometry, Face, Terrain};
+use crate::terrain::{ContactGeometry, Face, Heights, Terrain};
 use serde::{Deserialize, Serialize};
 
 /// Constants of the ground model (paper eq. 2). The paper gives none; defaults are in
@@ -172,7 +172,36 @@ pub fn evaluate(
     v: [f64; 2],
     state: &FootContact,
 ) -> ContactEval {
-    match terrain.surface(p, params.geometry) {
+    of_surface(params, terrain.surface(p, params.geometry), v, state)
+}
+
+/// [`evaluate`] with the terrain's plateau heights looked up in `heights` (the same numbers).
+#[inline]
+pub fn evaluate_cached(
+    params: &ContactParams,
+    terrain: &Terrain,
+    heights: &mut Heights,
+    p: [f64; 2],
+    v: [f64; 2],
+    state: &FootContact,
+) -> ContactEval {
+    of_surface(
+        params,
+        terrain.surface_cached(p, params.geometry, heights),
+        v,
+        state,
+    )
+}
+
+/// Eq. (2) at the penetration `surface` found for a foot moving at `v`.
+#[inline(always)]
+fn of_surface(
+    params: &ContactParams,
+    surface: Option<crate::terrain::Surface>,
+    v: [f64; 2],
+    state: &FootContact,
+) -> ContactEval {
+    match surface {
         None => ContactEval {
             u_dot: -(params.kt / params.dt) * state.u,
             normal: [0.0, 1.0],

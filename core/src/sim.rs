@@ -12,11 +12,11 @@
 //! good value and [`Sim::step`] returns the reason.
 
 use crate::contact::{self, ContactEval, ContactParams, FootContact};
-use crate::dynamics::{solve, BodyConsts, ModelLanes, RoleTorques};
-use crate::lanes::{Lanes, Real};
+use crate::dynamics::{solve, ModelLanes, RoleTorques};
 use crate::error::Error;
-use crate::model::{absolute_rates, Model, Pose, Side, NL, NQ};
-use crate::terrain::Terrain;
+use crate::lanes::{Lanes, Real};
+use crate::model::{absolute_rates, Model, Pose, Side, NQ};
+use crate::terrain::{Heights, Terrain};
 use serde::{Deserialize, Serialize};
 
 /// Fixed-step integration scheme.
@@ -218,6 +218,8 @@ pub struct Sim {
     /// External force on the torso COM (world frame, N), held like the torques; None when
     /// nothing pushes, so the dynamics runs exactly the unpushed solver.
     external: Option<[f64; 2]>,
+    /// The plateau heights the feet press on (a cache: the same numbers as the terrain's).
+    pub(crate) heights: Heights,
 }
 
 struct Deriv {
@@ -266,6 +268,7 @@ impl Sim {
             data,
             torques: JointTorques::default(),
             external: None,
+            heights: Heights::default(),
         };
         sim.derive();
         sim.adopt_faces();
@@ -306,25 +309,24 @@ impl Sim {
         let dt = self.params.dt;
         match self.params.integrator {
             Integrator::SemiImplicitEuler => {
+                // Stage 1 from the contacts cached by the last step's stage 3.
                 let d = &self.data;
+                let f_ext = self.external.map(|f| (f, true));
+                let (f_st, f_sw) = (d.contact_st.force, d.contact_sw.force);
                 let st = &mut self.state;
-                let mut u = [st.contact_st.u, st.contact_sw.u];
-                let qdd = euler(
+                let qdd = solve(
                     &self.model,
-                    EulerInput {
-                        sin: &d.pose.sin,
-                        cos: &d.pose.cos,
-                        tau: &tau,
-                        f_st: d.contact_st.force,
-                        f_sw: d.contact_sw.force,
-                        u_dot: [d.contact_st.u_dot, d.contact_sw.u_dot],
-                        f_ext: self.external.map(|f| (f, true)),
-                        dt,
-                    },
-                    &mut st.q,
-                    &mut st.qd,
-                    &mut u,
+                    &d.pose.sin,
+                    &d.pose.cos,
+                    &st.qd,
+                    &tau,
+                    f_st,
+                    f_sw,
+                    f_ext,
                 );
+                let u_dot = [d.contact_st.u_dot, d.contact_sw.u_dot];
+                let mut u = [st.contact_st.u, st.contact_sw.u];
+                integrate(dt, &qdd, &u_dot, &mut st.q, &mut st.qd, &mut u);
                 [st.contact_st.u, st.contact_sw.u] = u;
                 self.finish_step(&saved, qdd)
             }
@@ -427,7 +429,16 @@ impl Sim {
         f_sw: [f64; 2],
     ) -> [f64; NQ] {
         let f_ext = self.external.map(|f| (f, true));
-        solve(&self.model, &pose.sin, &pose.cos, qd, tau, f_st, f_sw, f_ext)
+        solve(
+            &self.model,
+            &pose.sin,
+            &pose.cos,
+            qd,
+            tau,
+            f_st,
+            f_sw,
+            f_ext,
+        )
     }
 
     /// Recomputes the derived data of the current state in place (pose, both contacts, the
@@ -442,16 +453,19 @@ impl Sim {
             d.pose
                 .point_velocity(&self.model.foot_sw, base_vel, &absolute_rates(&s.qd));
         // Written in place (each evaluation is a few hundred bytes).
-        d.contact_st = contact::evaluate(
+        let h = &mut self.heights;
+        d.contact_st = contact::evaluate_cached(
             &self.contact,
             &self.terrain,
+            h,
             d.pose.base,
             base_vel,
             &s.contact_st,
         );
-        d.contact_sw = contact::evaluate(
+        d.contact_sw = contact::evaluate_cached(
             &self.contact,
             &self.terrain,
+            h,
             d.foot_sw,
             d.foot_sw_vel,
             &s.contact_sw,
@@ -538,99 +552,62 @@ impl Sim {
     }
 }
 
-/// Advances the walkers of a batch by one step each, as [`Sim::step`] advances one: stages 1–2
-/// of the semi-implicit Euler walkers in lanes (eq. 1 and the integration, one lane per walker,
-/// `body` holding lane `i`'s model), then stage 3 for each. Lane `i`'s result is what `step`
-/// would have returned for `sims[i]`, bit for bit; `None` lanes are skipped (and so are their
+/// Advances the walkers of a batch by one step each, as [`Sim::step`] advances one: eq. (1) of
+/// the semi-implicit Euler walkers in lanes (one lane per walker, `body` holding lane `i`'s
+/// model), then for each its integration and stage 3. Lane `i`'s result is what `step` would
+/// have returned for `sims[i]`, bit for bit; `None` lanes are skipped (and so are their
 /// results). An RK4 walker takes its own scalar step.
 pub fn step_lanes<const N: usize>(
     body: &ModelLanes<N>,
-    sims: [Option<&mut Sim>; N],
+    mut sims: [Option<&mut Sim>; N],
 ) -> [Option<Result<StepEvent, Divergence>>; N] {
     let mut out = [const { None }; N];
-    let mut sims = sims;
-    let z = Lanes([0.0; N]);
-    let (mut sn, mut cs) = ([z; NL], [z; NL]);
-    let (mut q, mut qd, mut tau) = ([z; NQ], [z; NQ], [z; 4]);
-    let (mut f_st, mut f_sw, mut u, mut u_dot) = ([z; 2], [z; 2], [z; 2], [z; 2]);
-    let (mut dt, mut f_ext, mut pushed) = (z, [z; 2], [false; N]);
-    let mut filled = [false; N];
-    for (i, slot) in sims.iter_mut().enumerate() {
-        let Some(sim) = slot else { continue };
-        if sim.params.integrator != Integrator::SemiImplicitEuler {
-            out[i] = Some(sim.step());
-            *slot = None;
-            continue;
+    for (slot, o) in sims.iter_mut().zip(out.iter_mut()) {
+        if let Some(sim) = slot {
+            if sim.params.integrator != Integrator::SemiImplicitEuler {
+                *o = Some(sim.step());
+                *slot = None;
+            }
         }
-        let (st, d) = (&sim.state, &sim.data);
-        let t = sim.torques.to_roles(st.support);
-        for k in 0..NL {
-            sn[k].0[i] = d.pose.sin[k];
-            cs[k].0[i] = d.pose.cos[k];
-        }
-        for k in 0..NQ {
-            q[k].0[i] = st.q[k];
-            qd[k].0[i] = st.qd[k];
-        }
-        for k in 0..4 {
-            tau[k].0[i] = t[k];
-        }
-        for k in 0..2 {
-            f_st[k].0[i] = d.contact_st.force[k];
-            f_sw[k].0[i] = d.contact_sw.force[k];
-            f_ext[k].0[i] = sim.external.map_or(0.0, |f| f[k]);
-        }
-        u[0].0[i] = st.contact_st.u;
-        u[1].0[i] = st.contact_sw.u;
-        u_dot[0].0[i] = d.contact_st.u_dot;
-        u_dot[1].0[i] = d.contact_sw.u_dot;
-        dt.0[i] = sim.params.dt;
-        pushed[i] = sim.external.is_some();
-        filled[i] = true;
     }
-    let Some(first) = filled.iter().position(|&f| f) else {
+    let Some(first) = sims.iter().position(Option::is_some) else {
         return out;
     };
-    // Idle lanes compute a copy of a walker's step (well-conditioned numbers), then are dropped.
-    for i in (0..N).filter(|&i| !filled[i]) {
-        for v in sn.iter_mut().chain(cs.iter_mut()).chain(q.iter_mut()) {
-            v.0[i] = v.0[first];
-        }
-        for v in qd.iter_mut().chain(tau.iter_mut()).chain(f_st.iter_mut()) {
-            v.0[i] = v.0[first];
-        }
-        for v in f_sw.iter_mut().chain(u.iter_mut()).chain(u_dot.iter_mut()) {
-            v.0[i] = v.0[first];
-        }
-        dt.0[i] = dt.0[first];
-    }
-    let qdd = euler(
-        body,
-        EulerInput {
-            sin: &sn,
-            cos: &cs,
-            tau: &tau,
-            f_st,
-            f_sw,
-            u_dot,
-            f_ext: pushed.contains(&true).then_some((f_ext, pushed)),
-            dt,
-        },
-        &mut q,
-        &mut qd,
-        &mut u,
-    );
-    for (i, slot) in sims.iter_mut().enumerate() {
+    let qdd = {
+        // Idle lanes compute a copy of a walker's step (well-conditioned numbers), then are
+        // dropped. Each lane vector is built from the walkers' own fields (no narrow stores
+        // read back as vectors).
+        let src: [&Sim; N] = std::array::from_fn(|i| match &sims[i] {
+            Some(s) => &**s,
+            None => sims[first].as_deref().expect("the first walker"),
+        });
+        let lane = |f: &dyn Fn(&Sim) -> f64| Lanes(std::array::from_fn(|i| f(src[i])));
+        let tau: [[f64; 4]; N] =
+            std::array::from_fn(|i| src[i].torques.to_roles(src[i].state.support));
+        let sn = std::array::from_fn(|k| lane(&|s| s.data.pose.sin[k]));
+        let cs = std::array::from_fn(|k| lane(&|s| s.data.pose.cos[k]));
+        let qd = std::array::from_fn(|k| lane(&|s| s.state.qd[k]));
+        let t = std::array::from_fn(|k| Lanes(std::array::from_fn(|i| tau[i][k])));
+        let f_st = std::array::from_fn(|k| lane(&|s| s.data.contact_st.force[k]));
+        let f_sw = std::array::from_fn(|k| lane(&|s| s.data.contact_sw.force[k]));
+        let pushed: [bool; N] = std::array::from_fn(|i| src[i].external.is_some());
+        let f_ext = pushed.contains(&true).then(|| {
+            let f = std::array::from_fn(|k| lane(&|s| s.external.map_or(0.0, |f| f[k])));
+            (f, pushed)
+        });
+        solve(body, &sn, &cs, &qd, &t, f_st, f_sw, f_ext)
+    };
+    for (i, (slot, o)) in sims.iter_mut().zip(out.iter_mut()).enumerate() {
         let Some(sim) = slot else { continue };
         let saved = sim.state;
+        let a = qdd.map(|v| v.0[i]);
+        let d = &sim.data;
+        let u_dot = [d.contact_st.u_dot, d.contact_sw.u_dot];
         let st = &mut sim.state;
-        for k in 0..NQ {
-            st.q[k] = q[k].0[i];
-            st.qd[k] = qd[k].0[i];
-        }
-        st.contact_st.u = u[0].0[i];
-        st.contact_sw.u = u[1].0[i];
-        out[i] = Some(sim.finish_step(&saved, qdd.map(|a| a.0[i])));
+        let mut u = [st.contact_st.u, st.contact_sw.u];
+        integrate(sim.params.dt, &a, &u_dot, &mut st.q, &mut st.qd, &mut u);
+        [st.contact_st.u, st.contact_sw.u] = u;
+        *o = Some(sim.finish_step(&saved, a));
     }
     out
 }
@@ -666,57 +643,36 @@ impl Y {
     }
 }
 
-/// What stages 1–2 of a semi-implicit Euler step read besides the state: the pose's sines and
-/// cosines, the torques held (role order), the foot forces and deformation rates of the last
-/// contact evaluation, the push on the torso (where its mask is set) and the step.
-pub struct EulerInput<'a, R: Real> {
-    /// sin φ_k.
-    pub sin: &'a [R; NL],
-    /// cos φ_k.
-    pub cos: &'a [R; NL],
-    /// Joint torques, role order.
-    pub tau: &'a [R; 4],
-    /// Force on the support foot, N.
-    pub f_st: [R; 2],
-    /// Force on the swing foot, N.
-    pub f_sw: [R; 2],
-    /// Rates of the two ground deformations, m/s.
-    pub u_dot: [R; 2],
-    /// External force on the torso COM and the lanes it acts in.
-    pub f_ext: Option<([R; 2], R::Mask)>,
-    /// Step, s.
-    pub dt: R,
-}
-
-/// Stages 1–2 of the semi-implicit Euler step, for one walker or the lanes of a batch: eq. (1)
-/// for `q̈` at the cached pose and contact forces, then velocities first and positions with the
-/// new velocities, `q̇ += dt q̈`, `q += dt q̇`, `u += dt u̇`. Returns `q̈`.
+/// Stage 2 of the semi-implicit Euler step, for one walker or the lanes of a batch: velocities
+/// first, then positions with the new velocities, `q̇ += dt q̈`, `q += dt q̇`, and the ground
+/// deformations `u += dt u̇`.
 #[inline(always)]
-pub fn euler<R: Real, B: BodyConsts<R>>(
-    model: &B,
-    x: EulerInput<'_, R>,
+pub fn integrate<R: Real>(
+    dt: R,
+    qdd: &[R; NQ],
+    u_dot: &[R; 2],
     q: &mut [R; NQ],
     qd: &mut [R; NQ],
     u: &mut [R; 2],
-) -> [R; NQ] {
-    let qdd = solve(model, x.sin, x.cos, qd, x.tau, x.f_st, x.f_sw, x.f_ext);
+) {
     for i in 0..NQ {
-        qd[i] = qd[i] + x.dt * qdd[i];
-        q[i] = q[i] + x.dt * qd[i];
+        qd[i] = qd[i] + dt * qdd[i];
+        q[i] = q[i] + dt * qd[i];
     }
     for k in 0..2 {
-        u[k] = u[k] + x.dt * x.u_dot[k];
+        u[k] = u[k] + dt * u_dot[k];
     }
-    qdd
 }
 
 fn check_finite(s: &State) -> Result<(), String> {
     // One pass without branches for the usual case (`abs() <= limit` is false for NaN too); the
     // offender is looked for only when there is one.
-    let fine = s.q.iter().fold(true, |ok, v| ok & (v.abs() <= MAX_POSITION))
-        & s.qd.iter().fold(true, |ok, v| ok & (v.abs() <= MAX_RATE))
-        & s.contact_st.u.is_finite()
-        & s.contact_sw.u.is_finite();
+    let fine =
+        s.q.iter()
+            .fold(true, |ok, v| ok & (v.abs() <= MAX_POSITION))
+            & s.qd.iter().fold(true, |ok, v| ok & (v.abs() <= MAX_RATE))
+            & s.contact_st.u.is_finite()
+            & s.contact_sw.u.is_finite();
     if fine {
         return Ok(());
     }

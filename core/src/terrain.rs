@@ -277,6 +277,59 @@ impl Terrain {
 
     /// The penetration of point `p` into the ground, or `None` when it is not below the surface.
     pub fn surface(&self, p: [f64; 2], geometry: ContactGeometry) -> Option<Surface> {
+        self.surface_with(p, geometry, &mut |k| self.plateau_height(k))
+    }
+
+    /// [`Terrain::surface`] with the plateau heights looked up in `heights` (a foot stays on
+    /// one plateau for many steps: the sine of eq. 25 is taken once). The same numbers.
+    #[inline]
+    pub fn surface_cached(
+        &self,
+        p: [f64; 2],
+        geometry: ContactGeometry,
+        heights: &mut Heights,
+    ) -> Option<Surface> {
+        heights.follow(self);
+        self.surface_with(p, geometry, &mut |k| heights.get(self, k))
+    }
+
+    /// [`Terrain::height`] with the plateau heights looked up in `heights`. The same numbers.
+    pub fn height_cached(&self, x: f64, heights: &mut Heights) -> f64 {
+        heights.follow(self);
+        match *self {
+            Terrain::Eq25 { omega, incline, .. } => {
+                let kf = libm::round(omega * x);
+                // Integer-valued and well inside i64, so `k as f64` is `kf` again (but for the
+                // sign of a zero: plateau 0 is left to `height`, whose sine keeps it).
+                if kf == 0.0 || !(kf.abs() < 4.0e15) {
+                    return self.height(x);
+                }
+                let h = heights.get(self, kf as i64);
+                if incline == 0.0 {
+                    h
+                } else {
+                    h + x * libm::tan(incline)
+                }
+            }
+            Terrain::Steps { incline, .. } => {
+                let h = heights.get(self, self.plateau_index(x));
+                if incline == 0.0 {
+                    h
+                } else {
+                    h + x * libm::tan(incline)
+                }
+            }
+            _ => self.height(x),
+        }
+    }
+
+    #[inline(always)]
+    fn surface_with(
+        &self,
+        p: [f64; 2],
+        geometry: ContactGeometry,
+        height_of: &mut impl FnMut(i64) -> f64,
+    ) -> Option<Surface> {
         let [x, y] = p;
         match (*self, geometry) {
             (Terrain::Slope { angle }, ContactGeometry::Outline) => {
@@ -304,14 +357,21 @@ impl Terrain {
                     },
                 })
             }
-            (_, ContactGeometry::Outline) if self.incline() != 0.0 => self.inclined_surface(p),
-            (_, ContactGeometry::Outline) => self.plateau_surface(p),
+            (_, ContactGeometry::Outline) if self.incline() != 0.0 => {
+                self.inclined_surface(p, height_of)
+            }
+            (_, ContactGeometry::Outline) => self.plateau_surface(p, height_of),
         }
     }
 
     /// Outline distance for the plateau profiles: the nearest of the plateau top, the exposed
     /// part of either riser, and the corners at their feet.
-    fn plateau_surface(&self, p: [f64; 2]) -> Option<Surface> {
+    #[inline(always)]
+    fn plateau_surface(
+        &self,
+        p: [f64; 2],
+        height_of: &mut impl FnMut(i64) -> f64,
+    ) -> Option<Surface> {
         let [x, y] = p;
         let w = self.plateau_width()?;
         // A point above every plateau needs no trigonometry (the swing foot, most of the time).
@@ -319,7 +379,7 @@ impl Terrain {
             return None;
         }
         let k = self.plateau_index(x);
-        let h = self.plateau_height(k);
+        let h = height_of(k);
         if y >= h {
             return None;
         }
@@ -337,7 +397,7 @@ impl Terrain {
         // so the neighbour's height is looked up only then.
         let dx_l = (x - (kf - 0.5) * w).max(0.0);
         let hl = if dx_l < best.depth {
-            self.plateau_height(k - 1)
+            height_of(k - 1)
         } else {
             f64::INFINITY
         };
@@ -361,7 +421,7 @@ impl Terrain {
         }
         let dx_r = ((kf + 0.5) * w - x).max(0.0);
         let hr = if dx_r < best.depth {
-            self.plateau_height(k + 1)
+            height_of(k + 1)
         } else {
             f64::INFINITY
         };
@@ -391,14 +451,18 @@ impl Terrain {
     /// their feet. The same construction as [`Terrain::plateau_surface`] (which stays the level
     /// case bit for bit) with each top tilted: depths are measured perpendicular to the inclined
     /// top, horizontally to a riser, radially to a corner.
-    fn inclined_surface(&self, p: [f64; 2]) -> Option<Surface> {
+    fn inclined_surface(
+        &self,
+        p: [f64; 2],
+        height_of: &mut impl FnMut(i64) -> f64,
+    ) -> Option<Surface> {
         let [x, y] = p;
         let w = self.plateau_width()?;
         let beta = self.incline();
         let tb = libm::tan(beta);
         let (sb, cb) = libm::sincos(beta);
         let k = self.plateau_index(x);
-        let h = self.plateau_height(k);
+        let h = height_of(k);
         // Height of plateau `j`'s (extended) top at abscissa `xs`.
         let top = |j_height: f64, xs: f64| j_height + xs * tb;
         let above = top(h, x) - y;
@@ -434,7 +498,7 @@ impl Terrain {
             if dx >= best.depth {
                 continue;
             }
-            let hj = self.plateau_height(j);
+            let hj = height_of(j);
             if hj >= h {
                 continue;
             }
@@ -481,6 +545,54 @@ impl Terrain {
                 }
             }
         }
+    }
+}
+
+/// A small cache of plateau heights for one terrain (direct-mapped on the plateau index): the
+/// feet of a walk press on a handful of plateaus at a time, and eq. (25)'s height is a sine.
+/// A lookup gives exactly what the terrain computes; the cache forgets everything when asked
+/// about another terrain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Heights {
+    terrain: Option<Terrain>,
+    keys: [i64; HEIGHT_SLOTS],
+    values: [f64; HEIGHT_SLOTS],
+}
+
+/// Slots of [`Heights`] (a power of two).
+const HEIGHT_SLOTS: usize = 8;
+
+impl Default for Heights {
+    fn default() -> Self {
+        Self {
+            terrain: None,
+            keys: [i64::MIN; HEIGHT_SLOTS],
+            values: [0.0; HEIGHT_SLOTS],
+        }
+    }
+}
+
+impl Heights {
+    /// Empties the cache if it holds another terrain's heights.
+    #[inline]
+    fn follow(&mut self, t: &Terrain) {
+        if self.terrain.as_ref() != Some(t) {
+            *self = Self {
+                terrain: Some(*t),
+                ..Self::default()
+            };
+        }
+    }
+
+    /// The height of plateau `k` of `t` (the terrain [`Heights::follow`] was given).
+    #[inline]
+    fn get(&mut self, t: &Terrain, k: i64) -> f64 {
+        let slot = (k as usize) & (HEIGHT_SLOTS - 1);
+        if self.keys[slot] != k {
+            self.keys[slot] = k;
+            self.values[slot] = t.plateau_height(k);
+        }
+        self.values[slot]
     }
 }
 
@@ -635,8 +747,61 @@ mod tests {
         for i in -500..500 {
             let p = [i as f64 * 0.00313, (i % 17) as f64 * -0.001];
             let a = t.surface(p, ContactGeometry::Outline);
-            let b = t.plateau_surface(p);
+            let b = t.plateau_surface(p, &mut |k| t.plateau_height(k));
             assert_eq!(a, b);
+        }
+    }
+
+    #[test]
+    fn cached_heights_are_the_terrains_bit_for_bit() {
+        let terrains = [
+            Terrain::paper(),
+            Terrain::Eq25 {
+                amplitude: 0.02,
+                omega: 25.0,
+                incline: 0.05,
+            },
+            Terrain::Steps {
+                height: 0.04,
+                width: 0.05,
+                seed: 3,
+                incline: 0.0,
+            },
+            Terrain::Steps {
+                height: 0.04,
+                width: 0.3,
+                seed: 9,
+                incline: -0.1,
+            },
+            Terrain::Flat,
+            Terrain::Slope { angle: 0.1 },
+        ];
+        // One cache for all of them: it must notice the terrain changing under it.
+        let mut h = Heights::default();
+        for _ in 0..2 {
+            for t in &terrains {
+                for i in -700..700 {
+                    let x = i as f64 * 0.00713;
+                    let p = [x, (i % 23) as f64 * -0.0009];
+                    for g in [ContactGeometry::Outline, ContactGeometry::Vertical] {
+                        assert_eq!(
+                            t.surface(p, g),
+                            t.surface_cached(p, g, &mut h),
+                            "{t:?} {p:?}"
+                        );
+                    }
+                    assert_eq!(
+                        t.height(x).to_bits(),
+                        t.height_cached(x, &mut h).to_bits(),
+                        "{t:?} {x}"
+                    );
+                }
+            }
+        }
+        // Far out and not a number: the uncached value.
+        let t = Terrain::paper();
+        for x in [1e300, -1e17, f64::NAN, f64::INFINITY] {
+            assert_eq!(t.height(x).to_bits(), t.height_cached(x, &mut h).to_bits());
         }
     }
 

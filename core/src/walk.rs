@@ -348,12 +348,13 @@ impl Walker {
     }
 
     /// The fall criteria, on the true state.
-    fn fall_check(&self) -> Option<String> {
+    fn fall_check(&mut self) -> Option<String> {
         let pose = &self.sim.data.pose;
         let m = &self.sim.model;
         let t = &self.sim.terrain;
+        let heights = &mut self.sim.heights;
         let hip = pose.point(&m.hip);
-        let clearance = hip[1] - t.height(hip[0]);
+        let clearance = hip[1] - t.height_cached(hip[0], heights);
         if clearance < self.setup.fall.min_hip_height {
             return Some(format!(
                 "hip too low: {clearance:.3} m above the ground (limit {} m)",
@@ -380,7 +381,7 @@ impl Walker {
             ("torso", &m.torso_top),
         ] {
             let p = pose.point(c);
-            if p[1] < t.height(p[0]) {
+            if p[1] < t.height_cached(p[0], heights) {
                 return Some(format!("{name} touched the ground at x = {:.3} m", p[0]));
             }
         }

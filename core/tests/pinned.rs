@@ -159,7 +159,9 @@ fn batched_walks_keep_the_pinned_trajectories() {
         let hash = format!("{:016x}", w.unwrap().trace_hash());
         let digest = format!("{:016x}", fnv(text.as_bytes()));
         if hash != *h || digest != *c {
-            failures.push(format!("{link}: batched {hash} / {digest}, pinned {h} / {c}"));
+            failures.push(format!(
+                "{link}: batched {hash} / {digest}, pinned {h} / {c}"
+            ));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

@@ -16,7 +16,6 @@ use biped_core::preset::fragment;
 use biped_core::sweep::{
     AxisDef, CellStats, Cells, Metric, RunRow, SeedsDef, Sweep, SweepDef, TieDef, FALL_KINDS,
 };
-use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -212,18 +211,29 @@ fn sweep(a: RunArgs) -> Result<(), CliError> {
         .num_threads(jobs)
         .build()
         .map_err(|e| CliError(format!("cannot start {jobs} threads: {e}")))?;
-    // Collected in run order, whatever thread ran what.
-    let lines: Vec<String> = pool.install(|| {
-        runs.par_iter()
-            .map(|&r| {
-                let line = row_line(&sweep.run(r));
+    // Each thread walks batches (biped_core::batch) taking runs from one shared queue, so the
+    // threads stay busy to the end; the lines are put back in run order.
+    let queue = std::sync::atomic::AtomicUsize::new(0);
+    let parts: Vec<Vec<(usize, String)>> = pool.broadcast(|_| {
+        let mut mine = Vec::new();
+        sweep.run_stream(
+            || {
+                let k = queue.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                runs.get(k).map(|&r| (k, r))
+            },
+            |k, row| {
+                mine.push((k, row_line(&row)));
                 if let Some(pb) = &progress {
                     pb.inc(1);
                 }
-                line
-            })
-            .collect()
+            },
+        );
+        mine
     });
+    let mut lines = vec![String::new(); runs.len()];
+    for (k, line) in parts.into_iter().flatten() {
+        lines[k] = line;
+    }
     if let Some(pb) = progress {
         pb.finish_and_clear();
     }

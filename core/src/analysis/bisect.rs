@@ -30,51 +30,143 @@ pub fn largest_passing(
     max: f64,
     resolution: f64,
 ) -> Result<Threshold, Error> {
-    if !(start > 0.0 && max >= start && resolution > 0.0 && max.is_finite()) {
-        return Err(Error::Analysis {
-            part: "bisection".into(),
-            message: format!(
-                "needs 0 < start ≤ max and a positive resolution (start {start}, max {max}, resolution {resolution})"
-            ),
-        });
-    }
-    let mut trials = 0;
-    let mut lo = 0.0;
-    let mut hi = start;
+    let mut b = Bisection::new(start, max, resolution)?;
     loop {
-        trials += 1;
-        if !pass(hi)? {
-            break;
+        match b.next() {
+            Next::Test(x) => b.record(pass(x)?),
+            Next::Done(t) => return Ok(t),
         }
-        lo = hi;
-        if hi >= max {
-            return Ok(Threshold {
-                passed: max,
-                failed: None,
-                trials,
+    }
+}
+
+/// What a [`Bisection`] needs next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Next {
+    /// The value to test.
+    Test(f64),
+    /// The answer.
+    Done(Threshold),
+}
+
+/// [`largest_passing`] one test at a time, for callers that run the tests of many searches
+/// together (push recovery's searches in a batch of walks): ask [`Bisection::next`], test the
+/// value, [`Bisection::record`] the result. The same values in the same order as
+/// `largest_passing`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bisection {
+    lo: f64,
+    hi: f64,
+    max: f64,
+    resolution: f64,
+    trials: usize,
+    /// Still doubling (no failure yet).
+    bracketing: bool,
+    done: Option<Threshold>,
+}
+
+impl Bisection {
+    /// A search from `start` up to `max` to within `resolution` (see [`largest_passing`]).
+    pub fn new(start: f64, max: f64, resolution: f64) -> Result<Self, Error> {
+        if !(start > 0.0 && max >= start && resolution > 0.0 && max.is_finite()) {
+            return Err(Error::Analysis {
+                part: "bisection".into(),
+                message: format!(
+                    "needs 0 < start ≤ max and a positive resolution (start {start}, max {max}, resolution {resolution})"
+                ),
             });
         }
-        hi = (2.0 * hi).min(max);
+        Ok(Self {
+            lo: 0.0,
+            hi: start,
+            max,
+            resolution,
+            trials: 0,
+            bracketing: true,
+            done: None,
+        })
     }
-    while hi - lo > resolution {
-        let mid = 0.5 * (lo + hi);
-        trials += 1;
-        if pass(mid)? {
-            lo = mid;
-        } else {
-            hi = mid;
+
+    /// The next value to test, or the answer once the bracket is narrow enough.
+    pub fn next(&self) -> Next {
+        match self.done {
+            Some(t) => Next::Done(t),
+            None if self.bracketing => Next::Test(self.hi),
+            None => Next::Test(0.5 * (self.lo + self.hi)),
         }
     }
-    Ok(Threshold {
-        passed: lo,
-        failed: Some(hi),
-        trials,
-    })
+
+    /// The outcome of testing the value [`Bisection::next`] gave.
+    pub fn record(&mut self, passed: bool) {
+        if self.done.is_some() {
+            return;
+        }
+        self.trials += 1;
+        if self.bracketing {
+            if passed {
+                self.lo = self.hi;
+                if self.hi >= self.max {
+                    self.done = Some(Threshold {
+                        passed: self.max,
+                        failed: None,
+                        trials: self.trials,
+                    });
+                    return;
+                }
+                self.hi = (2.0 * self.hi).min(self.max);
+                return;
+            }
+            self.bracketing = false;
+        } else {
+            let mid = 0.5 * (self.lo + self.hi);
+            if passed {
+                self.lo = mid;
+            } else {
+                self.hi = mid;
+            }
+        }
+        if self.hi - self.lo <= self.resolution {
+            self.done = Some(Threshold {
+                passed: self.lo,
+                failed: Some(self.hi),
+                trials: self.trials,
+            });
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_test_at_a_time_tries_what_the_loop_tries() {
+        for t in [0.0, 0.3, 7.9, 64.0, 999.0, 2000.0] {
+            let mut tried = Vec::new();
+            let r = largest_passing(
+                |x| {
+                    tried.push(x);
+                    Ok(x <= t)
+                },
+                8.0,
+                1000.0,
+                0.5,
+            )
+            .unwrap();
+            let mut b = Bisection::new(8.0, 1000.0, 0.5).unwrap();
+            let mut again = Vec::new();
+            let done = loop {
+                match b.next() {
+                    Next::Test(x) => {
+                        again.push(x);
+                        b.record(x <= t);
+                    }
+                    Next::Done(d) => break d,
+                }
+            };
+            assert_eq!(tried, again, "{t}");
+            assert_eq!(done, r, "{t}");
+        }
+    }
 
     #[test]
     fn finds_a_known_threshold_to_the_resolution() {

@@ -22,6 +22,7 @@
 //! parallel: the CLI on every core, the browser in the robustness view's Web Workers.
 
 use super::bisect;
+use crate::batch;
 use crate::error::Error;
 use crate::events::{sample_index, sample_time, Action, Event, Push, Schedule, MAX_PUSH_IMPULSE};
 use crate::metrics::StepRecord;
@@ -259,15 +260,26 @@ impl Prepared {
     /// The reference MSM speed at phase `i`: the mean over the walk without a push, from the
     /// push's start to the end of the trial; and that walk's own trial (it must pass).
     pub fn reference(&self, i: usize) -> Result<(f64, Trial), Error> {
+        let (mut r, until) = self.reference_walk(i);
+        r.run_until(until, |_| {});
+        self.reference_of(i, &r)
+    }
+
+    /// The walk of phase `i`'s reference: the run at the phase, and when it ends.
+    fn reference_walk(&self, i: usize) -> (Run, f64) {
+        let (p, _, _) = self.pushed(i, 0.0);
+        (self.phases[i].2.clone(), p.until.unwrap_or(0.0))
+    }
+
+    /// [`Prepared::reference`] from its walk, walked.
+    fn reference_of(&self, i: usize, r: &Run) -> Result<(f64, Trial), Error> {
         let (p, t_push, _) = self.pushed(i, 0.0);
-        let mut r = self.phases[i].2.clone();
-        r.run_until(p.until.unwrap_or(0.0), |_| {});
         let m = msms_after(&r.walker().metrics.steps, t_push);
         if m.is_empty() {
             return Err(err("preset", "no MSM in the walk after the push time"));
         }
         let v_ref = m.iter().map(|x| x.1).sum::<f64>() / m.len() as f64;
-        let t = self.judge(&p, &r, t_push, v_ref, 0.0);
+        let t = self.judge(&p, r, t_push, v_ref, 0.0);
         if !t.survived {
             return Err(err(
                 "preset",
@@ -283,11 +295,18 @@ impl Prepared {
 
     /// A push of `impulse` (signed, N·s) at phase `i`, judged against `v_ref`.
     pub fn trial(&self, i: usize, impulse: f64, v_ref: f64) -> Trial {
+        let (mut r, p, t_push) = self.trial_walk(i, impulse);
+        r.run_until(p.until.unwrap_or(0.0), |_| {});
+        self.judge(&p, &r, t_push, v_ref, impulse)
+    }
+
+    /// The walk of a trial: the run at phase `i` with the push in its schedule, its preset (with
+    /// the stop time) and the push's start.
+    fn trial_walk(&self, i: usize, impulse: f64) -> (Run, Preset, f64) {
         let (p, t_push, _) = self.pushed(i, impulse);
         let mut r = self.phases[i].2.clone();
         r.set_schedule(Arc::new(Schedule::new(&p.events, p.control.control_dt)));
-        r.run_until(p.until.unwrap_or(0.0), |_| {});
-        self.judge(&p, &r, t_push, v_ref, impulse)
+        (r, p, t_push)
     }
 
     fn judge(&self, p: &Preset, r: &Run, t_push: f64, v_ref: f64, impulse: f64) -> Trial {
@@ -365,53 +384,211 @@ pub struct Search {
 
 /// The largest push survived at phase `i` in direction `dir` (see the module docs).
 pub fn search(prep: &Prepared, i: usize, dir: Direction) -> Result<Search, Error> {
-    if i >= prep.phases.len() {
+    search_many(prep, &[(i, dir)]).map(|mut s| s.remove(0))
+}
+
+/// The searches `jobs` (phase, direction), in that order, their walks taken together in a batch
+/// ([`crate::batch`]): every search tries the impulses [`search`] alone tries, in the same
+/// order, and each walk gives the bits of its single walk, so the results are the same; a
+/// phase's reference walk is shared by its two directions. The first error in `jobs`' order,
+/// if any, is the answer.
+pub fn search_many(prep: &Prepared, jobs: &[(usize, Direction)]) -> Result<Vec<Search>, Error> {
+    if let Some(&(i, _)) = jobs.iter().find(|j| j.0 >= prep.phases.len()) {
         return Err(err(
             "phase",
             format!("{i} is not in 0..{}", prep.phases.len()),
         ));
     }
-    let (v_ref, reference) = prep.reference(i)?;
-    let mut best = reference;
-    let mut worst: Option<Trial> = None;
     let res = prep.opts.resolution_ns;
-    let th = bisect::largest_passing(
-        |x| {
-            let t = prep.trial(i, dir.sign() * x, v_ref);
-            let ok = t.survived;
-            if ok {
-                if t.impulse_ns.abs() >= best.impulse_ns.abs() {
-                    best = t;
-                }
-            } else if worst
+    let mut searches = Vec::with_capacity(jobs.len());
+    for &(i, dir) in jobs {
+        searches.push(Searching {
+            phase: i,
+            dir,
+            bisection: bisect::Bisection::new(res * 16.0, MAX_PUSH_IMPULSE, res)?,
+            reference: None,
+            best: None,
+            worst: None,
+            busy: false,
+        });
+    }
+    let mut d = Lockstep {
+        prep,
+        references: vec![Reference::Needed; prep.phases.len()],
+        searches,
+        walking: Vec::new(),
+        next_id: 0,
+    };
+    batch::drive::<_, { batch::LANES }>(&mut d);
+    d.searches.iter().map(|s| s.result(prep)).collect()
+}
+
+/// One search of [`search_many`] under way.
+struct Searching {
+    phase: usize,
+    dir: Direction,
+    bisection: bisect::Bisection,
+    /// The phase's reference (its MSM speed), once walked, or why it failed.
+    reference: Option<Result<f64, Error>>,
+    best: Option<Trial>,
+    worst: Option<Trial>,
+    /// A trial of it is walking.
+    busy: bool,
+}
+
+impl Searching {
+    /// The impulse to try next, once the reference is known and no trial is walking.
+    fn next_impulse(&self) -> Option<f64> {
+        match (&self.reference, self.busy, self.bisection.next()) {
+            (Some(Ok(_)), false, bisect::Next::Test(x)) => Some(self.dir.sign() * x),
+            _ => None,
+        }
+    }
+
+    /// A trial's outcome, as [`search`]'s bisection keeps it.
+    fn record(&mut self, t: Trial) {
+        self.busy = false;
+        let ok = t.survived;
+        if ok {
+            if self
+                .best
                 .as_ref()
-                .is_none_or(|w| t.impulse_ns.abs() < w.impulse_ns.abs())
+                .is_none_or(|b| t.impulse_ns.abs() >= b.impulse_ns.abs())
             {
-                worst = Some(t);
+                self.best = Some(t);
             }
-            Ok(ok)
-        },
-        res * 16.0,
-        MAX_PUSH_IMPULSE,
-        res,
-    )?;
-    // Only failures above the largest survived push bound the answer.
-    let worst = worst.filter(|w| w.impulse_ns.abs() > th.passed);
-    let cdt = prep.preset.control.control_dt;
-    Ok(Search {
-        phase_index: i,
-        phase: prep.phases[i].0,
-        time_s: sample_time(prep.phases[i].1, cdt),
-        direction: dir,
-        max_ns: th.passed,
-        failed_ns: th.failed,
-        steps_to_recover: best.steps_to_recover.unwrap_or(0),
-        link_survived: best.link,
-        failed_why: worst.as_ref().and_then(|w| w.why.clone()),
-        link_failed: worst.map(|w| w.link),
-        reference_msm_mps: v_ref,
-        trials: th.trials + 1,
-    })
+        } else if self
+            .worst
+            .as_ref()
+            .is_none_or(|w| t.impulse_ns.abs() < w.impulse_ns.abs())
+        {
+            self.worst = Some(t);
+        }
+        self.bisection.record(ok);
+    }
+
+    fn result(&self, prep: &Prepared) -> Result<Search, Error> {
+        let v_ref = match &self.reference {
+            Some(Ok(v)) => *v,
+            Some(Err(e)) => return Err(e.clone()),
+            None => return Err(err("search", "the reference walk did not end")),
+        };
+        let bisect::Next::Done(th) = self.bisection.next() else {
+            return Err(err("search", "the search did not end"));
+        };
+        let best = self.best.as_ref().expect("the reference passed");
+        // Only failures above the largest survived push bound the answer.
+        let worst = self
+            .worst
+            .as_ref()
+            .filter(|w| w.impulse_ns.abs() > th.passed);
+        let i = self.phase;
+        let cdt = prep.preset.control.control_dt;
+        Ok(Search {
+            phase_index: i,
+            phase: prep.phases[i].0,
+            time_s: sample_time(prep.phases[i].1, cdt),
+            direction: self.dir,
+            max_ns: th.passed,
+            failed_ns: th.failed,
+            steps_to_recover: best.steps_to_recover.unwrap_or(0),
+            link_survived: best.link.clone(),
+            failed_why: worst.and_then(|w| w.why.clone()),
+            link_failed: worst.map(|w| w.link.clone()),
+            reference_msm_mps: v_ref,
+            trials: th.trials + 1,
+        })
+    }
+}
+
+/// Where a phase's reference walk stands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Reference {
+    Needed,
+    Walking,
+    Done,
+}
+
+/// What a walk of [`search_many`] is: a phase's reference, or a trial of a search (its preset,
+/// the push's start and its impulse).
+enum Work {
+    Reference(usize),
+    Trial(usize, Box<Preset>, f64, f64),
+}
+
+/// The batch's driver for [`search_many`]: references first, then each search's next trial
+/// as soon as its last one is judged.
+struct Lockstep<'a> {
+    prep: &'a Prepared,
+    references: Vec<Reference>,
+    searches: Vec<Searching>,
+    /// (walk id, its end sample, what it is).
+    walking: Vec<(usize, u64, Work)>,
+    next_id: usize,
+}
+
+impl Lockstep<'_> {
+    fn start(&mut self, run: Run, until: f64, work: Work) -> Option<(usize, Run)> {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.walking.push((id, run.end_sample(until), work));
+        Some((id, run))
+    }
+}
+
+impl batch::Driver for Lockstep<'_> {
+    type Walk = Run;
+    fn next(&mut self) -> Option<(usize, Run)> {
+        let prep = self.prep;
+        if let Some(i) = (0..self.references.len()).find(|&i| {
+            self.references[i] == Reference::Needed && self.searches.iter().any(|s| s.phase == i)
+        }) {
+            self.references[i] = Reference::Walking;
+            let (run, until) = prep.reference_walk(i);
+            return self.start(run, until, Work::Reference(i));
+        }
+        let k = self
+            .searches
+            .iter()
+            .position(|s| s.next_impulse().is_some())?;
+        let s = &mut self.searches[k];
+        let impulse = s.next_impulse()?;
+        s.busy = true;
+        let (run, p, t_push) = prep.trial_walk(s.phase, impulse);
+        let until = p.until.unwrap_or(0.0);
+        self.start(run, until, Work::Trial(k, Box::new(p), t_push, impulse))
+    }
+    fn proceed(&mut self, id: usize, w: &crate::walk::Walker) -> bool {
+        self.walking
+            .iter()
+            .find(|x| x.0 == id)
+            .is_some_and(|x| w.samples() < x.1)
+    }
+    fn done(&mut self, id: usize, run: Run) {
+        let Some(k) = self.walking.iter().position(|x| x.0 == id) else {
+            return;
+        };
+        let (_, _, work) = self.walking.swap_remove(k);
+        match work {
+            Work::Reference(i) => {
+                self.references[i] = Reference::Done;
+                let r = self.prep.reference_of(i, &run);
+                for s in self.searches.iter_mut().filter(|s| s.phase == i) {
+                    s.reference = Some(r.as_ref().map(|x| x.0).map_err(Clone::clone));
+                    s.best = r.as_ref().ok().map(|x| x.1.clone());
+                }
+            }
+            Work::Trial(k, p, t_push, impulse) => {
+                let s = &self.searches[k];
+                let v_ref = match &s.reference {
+                    Some(Ok(v)) => *v,
+                    _ => return,
+                };
+                let t = self.prep.judge(&p, &run, t_push, v_ref, impulse);
+                self.searches[k].record(t);
+            }
+        }
+    }
 }
 
 /// One phase of the report.
@@ -495,15 +672,12 @@ pub fn report(prep: &Prepared, searches: &[Search]) -> Result<PushReport, Error>
     })
 }
 
-/// Every search in order, one after the other (front ends with threads run [`search`] in
-/// parallel instead).
+/// Every search, in one batch (front ends with threads run [`search_many`] on shares of the
+/// searches in parallel instead).
 pub fn run_all(p: &Preset, opts: &PushOptions) -> Result<PushReport, Error> {
     let prep = prepare(p, opts)?;
-    let mut s = Vec::with_capacity(2 * opts.phases);
-    for i in 0..opts.phases {
-        for d in [Direction::Forward, Direction::Backward] {
-            s.push(search(&prep, i, d)?);
-        }
-    }
-    report(&prep, &s)
+    let jobs: Vec<_> = (0..opts.phases)
+        .flat_map(|i| [(i, Direction::Forward), (i, Direction::Backward)])
+        .collect();
+    report(&prep, &search_many(&prep, &jobs)?)
 }

@@ -57,11 +57,13 @@ pub use spec::{
     MAX_RUNS, MAX_SEEDS,
 };
 
+use crate::batch;
 use crate::error::Error;
 use crate::metrics::Summary;
 use crate::preset::{fragment, param, Kind, Param, Preset, Scale};
 use crate::run;
 use crate::terrain::TerrainKind;
+use crate::walk::Walker;
 use serde::{Deserialize, Serialize};
 use spec::short;
 
@@ -637,11 +639,65 @@ impl Sweep {
 
     /// Walks run `r` and returns its row (a constraint failure gives an invalid row).
     pub fn run(&self, r: usize) -> RunRow {
-        let slot = self.slots[r];
         let p = self.preset(r);
         let result = p
             .validate()
             .and_then(|_| run::walk(&p, self.duration, |_| {}));
+        self.row(r, &p, result)
+    }
+
+    /// The rows of `runs`, in that order: what [`Sweep::run`] gives for each, the walks taken
+    /// together in batches ([`crate::batch`]).
+    pub fn run_many(&self, runs: &[usize]) -> Vec<RunRow> {
+        let mut rows: Vec<Option<RunRow>> = runs.iter().map(|_| None).collect();
+        let mut next = runs.iter().copied().enumerate();
+        self.run_stream(|| next.next(), |i, row| rows[i] = Some(row));
+        rows.into_iter()
+            .map(|r| r.expect("every run comes back from the batch"))
+            .collect()
+    }
+
+    /// [`Sweep::run_many`] as a stream: `next()` gives `(id, run index)` until there are no
+    /// more (a thread's share of a queue it pulls from), `row(id, row)` receives each row as
+    /// its walk ends (not in order). The walks are taken together in batches; each row is what
+    /// [`Sweep::run`] gives.
+    pub fn run_stream(
+        &self,
+        mut next: impl FnMut() -> Option<(usize, usize)>,
+        mut row: impl FnMut(usize, RunRow),
+    ) {
+        // (id, run) of the walks under way: the stream hands back ids only.
+        let walking = std::cell::RefCell::new(Vec::new());
+        let mut refused = Vec::new();
+        batch::walk_stream(
+            || loop {
+                let (id, r) = next()?;
+                let p = self.preset(r);
+                match p.validate() {
+                    Ok(()) => {
+                        walking.borrow_mut().push((id, r));
+                        return Some((id, p, self.duration));
+                    }
+                    Err(e) => refused.push((id, self.row(r, &p, Err(e)))),
+                }
+            },
+            |_, _| {},
+            |id, result| {
+                let mut w = walking.borrow_mut();
+                let k = w.iter().position(|j| j.0 == id).expect("a walk under way");
+                let (_, r) = w.swap_remove(k);
+                drop(w);
+                row(id, self.row(r, &self.preset(r), result));
+            },
+        );
+        for (id, rw) in refused {
+            row(id, rw);
+        }
+    }
+
+    /// The row of run `r` of preset `p` from its walk (or why it could not be walked).
+    fn row(&self, r: usize, p: &Preset, result: Result<Walker, Error>) -> RunRow {
+        let slot = self.slots[r];
         let (outcome, summary) = match result {
             Ok(w) => {
                 let s = w.summary();
@@ -672,7 +728,7 @@ impl Sweep {
             ),
             cell_index: index,
             seed: slot.seed,
-            link: fragment(&p),
+            link: fragment(p),
             duration_s: self.duration,
             outcome,
             summary,
