@@ -142,7 +142,8 @@ mod tests {
             for &b in &VALUES {
                 let x = Lanes([a, b, a, b]);
                 let y = Lanes([b, a, a, b]);
-                let ops: [(fn(f64, f64) -> f64, Lanes<4>); 4] = [
+                type Op = fn(f64, f64) -> f64;
+                let ops: [(Op, Lanes<4>); 4] = [
                     (|p, q| p + q, x + y),
                     (|p, q| p - q, x - y),
                     (|p, q| p * q, x * y),

@@ -301,7 +301,7 @@ impl Terrain {
                 let kf = libm::round(omega * x);
                 // Integer-valued and well inside i64, so `k as f64` is `kf` again (but for the
                 // sign of a zero: plateau 0 is left to `height`, whose sine keeps it).
-                if kf == 0.0 || !(kf.abs() < 4.0e15) {
+                if kf == 0.0 || !kf.is_finite() || kf.abs() >= 4.0e15 {
                     return self.height(x);
                 }
                 let h = heights.get(self, kf as i64);

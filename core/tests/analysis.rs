@@ -106,3 +106,72 @@ fn the_analysis_says_when_the_controller_remembers_more_than_the_section() {
     assert!(quick.note.unwrap().contains("integral speed law's sum"));
     assert!(!memory(&analyse(&builtin("flat").unwrap(), &opts).unwrap()));
 }
+
+/// The map's batched evaluations (a Jacobian's points, the basin's and the return map's walks)
+/// give the bits of the walks taken one at a time, falls included.
+#[test]
+fn batched_steps_of_the_map_are_its_single_steps() {
+    let setup = builtin("flat").unwrap().setup();
+    let mut w = Walker::new(&setup).unwrap();
+    let (c, _) = crossings(&mut w, 10, 20.0);
+    let sec = Section::new(&setup, 0.0).unwrap();
+    let z = c[9].z;
+    // Points around the gait, some far enough off that the walker falls.
+    let zs: Vec<Vec<f64>> = (0..9)
+        .map(|k| {
+            let mut p = z.to_vec();
+            p[7 + k % 5] += (k as f64 - 4.0) * 0.6;
+            p
+        })
+        .collect();
+    let many = sec.map_many(&zs);
+    let mut falls = 0;
+    for (p, m) in zs.iter().zip(&many) {
+        match (sec.map(p), m) {
+            (Ok(a), Ok(b)) => assert_eq!(
+                a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            ),
+            (Err(a), Err(b)) => {
+                assert_eq!(&a, b);
+                falls += 1;
+            }
+            (a, b) => panic!("single {a:?}, batched {b:?}"),
+        }
+    }
+    assert!(falls > 0 && falls < zs.len(), "{falls} falls");
+    let walkers: Vec<Walker> = zs.iter().map(|p| sec.walker(p).unwrap()).collect();
+    let alone: Vec<_> = walkers
+        .iter()
+        .map(|w| crossings(&mut w.clone(), 3, 5.0))
+        .collect();
+    let together = biped_core::analysis::section::crossings_many(walkers, 3, 5.0);
+    assert_eq!(format!("{alone:?}"), format!("{together:?}"));
+}
+
+/// Push searches run together in one batch find what each finds alone.
+#[test]
+fn push_searches_in_one_batch_are_the_searches_alone() {
+    use biped_core::analysis::push::{self, Direction, PushOptions};
+    let p = builtin("flat").unwrap();
+    let opts = PushOptions {
+        phases: 2,
+        settle_steps: 3,
+        walk_after_s: 2.0,
+        settled_window_s: 1.0,
+        resolution_ns: 4.0,
+        ..PushOptions::default()
+    };
+    let prep = push::prepare(&p, &opts).unwrap();
+    let jobs = [
+        (1, Direction::Backward),
+        (0, Direction::Forward),
+        (1, Direction::Forward),
+    ];
+    let together = push::search_many(&prep, &jobs).unwrap();
+    for (j, s) in jobs.iter().zip(&together) {
+        assert_eq!(&push::search(&prep, j.0, j.1).unwrap(), s);
+        assert!(s.trials > 2, "{s:?}");
+    }
+    assert!(push::search_many(&prep, &[(0, Direction::Forward), (5, Direction::Forward)]).is_err());
+}

@@ -65,13 +65,18 @@ pub fn run(a: PushArgs) -> Result<(), CliError> {
     let jobs: Vec<(usize, Direction)> = (0..opts.phases)
         .flat_map(|i| [(i, Direction::Forward), (i, Direction::Backward)])
         .collect();
+    // A batch of searches per thread (biped_core::batch: their walks stepped together).
+    let share = jobs.len().div_ceil(pool.current_num_threads()).max(1);
     let searches: Vec<_> = pool
         .install(|| {
-            jobs.par_iter()
-                .map(|&(i, d)| push::search(&prep, i, d))
+            jobs.par_chunks(share)
+                .map(|c| push::search_many(&prep, c))
                 .collect::<Result<Vec<_>, _>>()
         })
-        .map_err(|e| CliError(format!("push-recovery: {e}")))?;
+        .map_err(|e| CliError(format!("push-recovery: {e}")))?
+        .into_iter()
+        .flatten()
+        .collect();
     let report = push::report(&prep, &searches)?;
     let json = serde_json::to_value(&report)?;
     let mut files = None;

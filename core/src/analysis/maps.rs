@@ -5,10 +5,12 @@
 //! disturbance input. The walker's return map ([`super::section`]) is one such map; the tests
 //! run the same functions on maps whose answers are known in closed form.
 //!
-//! A map is a closure `f(z) -> Result<Vec<f64>, Error>` returning the next state, optionally
-//! followed by outputs evaluated along the step (the gait indicators): its first `n` entries are
-//! `P(z)`, any further ones are outputs. An `Err` is a state where the map is undefined (the
-//! walker fell); Newton's line search steps back from it.
+//! A map ([`Map`]; any closure `f(z) -> Result<Vec<f64>, Error>` is one) returns the next
+//! state, optionally followed by outputs evaluated along the step (the gait indicators): its
+//! first `n` entries are `P(z)`, any further ones are outputs. An `Err` is a state where the map
+//! is undefined (the walker fell); Newton's line search steps back from it. A Jacobian's points
+//! are independent, so they go to the map all at once ([`Map::eval_many`]): the walker's map
+//! walks them together in a batch.
 //!
 //! Coordinates come with a scale each (`scales`): a finite-difference step is `ε·scale` per
 //! coordinate, and residuals are measured as `max_i |r_i| / scale_i`, so metres of ground
@@ -22,6 +24,23 @@ fn err(part: &str, message: impl Into<String>) -> Error {
     Error::Analysis {
         part: part.into(),
         message: message.into(),
+    }
+}
+
+/// A map `z ↦ P(z)` (see the module docs).
+pub trait Map {
+    /// The map's value at `z`.
+    fn eval(&mut self, z: &[f64]) -> Result<Vec<f64>, Error>;
+    /// Its values at several points, in their order (each as [`Map::eval`] gives it): a map
+    /// that can evaluate points together (a batch of walks) does so here.
+    fn eval_many(&mut self, zs: &[Vec<f64>]) -> Vec<Result<Vec<f64>, Error>> {
+        zs.iter().map(|z| self.eval(z)).collect()
+    }
+}
+
+impl<F: FnMut(&[f64]) -> Result<Vec<f64>, Error>> Map for F {
+    fn eval(&mut self, z: &[f64]) -> Result<Vec<f64>, Error> {
+        self(z)
     }
 }
 
@@ -85,19 +104,40 @@ pub fn spectrum_distance(a: &[Multiplier], b: &[Multiplier]) -> f64 {
 /// The central-difference Jacobian of `f` at `z`: column j is
 /// `(f(z + h_j e_j) − f(z − h_j e_j)) / (2 h_j)`. Rows are every entry `f` returns (state, then
 /// outputs), columns the state's coordinates.
-pub fn jacobian<F>(f: &mut F, z: &[f64], h: &[f64]) -> Result<DMatrix<f64>, Error>
-where
-    F: FnMut(&[f64]) -> Result<Vec<f64>, Error>,
-{
-    let n = z.len();
+pub fn jacobian<M: Map + ?Sized>(f: &mut M, z: &[f64], h: &[f64]) -> Result<DMatrix<f64>, Error> {
+    let points = jacobian_points(z, h);
+    let values = f.eval_many(&points);
+    jacobian_of(z.len(), h, values)
+}
+
+/// The points a central-difference Jacobian at `z` with steps `h` evaluates: `z + h_j e_j`,
+/// `z − h_j e_j` for each coordinate j in turn.
+fn jacobian_points(z: &[f64], h: &[f64]) -> Vec<Vec<f64>> {
+    let mut out = Vec::with_capacity(2 * z.len());
+    for j in 0..z.len() {
+        for s in [1.0, -1.0] {
+            let mut p = z.to_vec();
+            p[j] = z[j] + s * h[j];
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// The Jacobian from the values at [`jacobian_points`] (the first error, in their order, if
+/// any).
+fn jacobian_of(
+    n: usize,
+    h: &[f64],
+    values: Vec<Result<Vec<f64>, Error>>,
+) -> Result<DMatrix<f64>, Error> {
+    let mut values = values.into_iter();
     let mut cols: Vec<Vec<f64>> = Vec::with_capacity(n);
-    let mut zp = z.to_vec();
     for j in 0..n {
-        zp[j] = z[j] + h[j];
-        let up = f(&zp)?;
-        zp[j] = z[j] - h[j];
-        let down = f(&zp)?;
-        zp[j] = z[j];
+        let (Some(up), Some(down)) = (values.next(), values.next()) else {
+            return Err(err("jacobian", "the map returned too few values"));
+        };
+        let (up, down) = (up?, down?);
         if up.len() != down.len() {
             return Err(err("jacobian", "the map returned outputs of two lengths"));
         }
@@ -155,25 +195,28 @@ pub struct CheckedJacobian {
 /// two neighbouring steps agree best, at the smaller of the two. `converged` when they agree
 /// within `tol` (in multiplier units). `n` is the state's dimension (the multipliers are those of
 /// the top `n × n` block).
-pub fn checked_jacobian<F>(
-    f: &mut F,
+pub fn checked_jacobian<M: Map + ?Sized>(
+    f: &mut M,
     z: &[f64],
     scales: &[f64],
     eps: &[f64],
     tol: f64,
-) -> Result<CheckedJacobian, Error>
-where
-    F: FnMut(&[f64]) -> Result<Vec<f64>, Error>,
-{
+) -> Result<CheckedJacobian, Error> {
     if eps.is_empty() {
         return Err(err("jacobian", "no finite-difference step given"));
     }
     let n = z.len();
+    // Every level's points in one call (a batch of walks for the walker's map).
+    let steps: Vec<Vec<f64>> = eps
+        .iter()
+        .map(|&e| scales.iter().map(|s| e * s).collect())
+        .collect();
+    let points: Vec<Vec<f64>> = steps.iter().flat_map(|h| jacobian_points(z, h)).collect();
+    let mut values = f.eval_many(&points).into_iter();
     let mut levels: Vec<FdLevel> = Vec::with_capacity(eps.len());
     let mut jacs: Vec<DMatrix<f64>> = Vec::with_capacity(eps.len());
-    for &e in eps {
-        let h: Vec<f64> = scales.iter().map(|s| e * s).collect();
-        let j = jacobian(f, z, &h)?;
+    for (&e, h) in eps.iter().zip(&steps) {
+        let j = jacobian_of(n, h, values.by_ref().take(2 * n).collect())?;
         let m = multipliers(&state_block(&j, n))?;
         let change = levels
             .last()
@@ -245,18 +288,15 @@ pub fn residual(p: &[f64], z: &[f64], scales: &[f64]) -> f64 {
 /// times) until the residual decreases and the map is defined there. Stops at the tolerance,
 /// after `max_iter` steps, or when no step along δ decreases the residual (then `converged` is
 /// false and the residual says how close it came).
-pub fn newton<F>(
-    f: &mut F,
+pub fn newton<M: Map + ?Sized>(
+    f: &mut M,
     z0: &[f64],
     scales: &[f64],
     opts: &NewtonOptions,
-) -> Result<NewtonResult, Error>
-where
-    F: FnMut(&[f64]) -> Result<Vec<f64>, Error>,
-{
+) -> Result<NewtonResult, Error> {
     let n = z0.len();
     let mut z = z0.to_vec();
-    let mut p = f(&z)?;
+    let mut p = f.eval(&z)?;
     let mut r = residual(&p[..n], &z, scales);
     let mut history = vec![r];
     let mut iterations = 0;
@@ -275,7 +315,7 @@ where
         let mut accepted = None;
         for _ in 0..7 {
             let trial: Vec<f64> = (0..n).map(|i| z[i] + lambda * delta[i]).collect();
-            if let Ok(pt) = f(&trial) {
+            if let Ok(pt) = f.eval(&trial) {
                 let rt = residual(&pt[..n], &trial, scales);
                 if rt < r {
                     accepted = Some((trial, pt, rt));
@@ -366,6 +406,16 @@ where
 {
     let up = f(h)?;
     let down = f(-h)?;
+    derivative_of(Ok(up), Ok(down), h)
+}
+
+/// [`derivative`] from the two values, `f(+h)` and `f(−h)` (the first error if either is one).
+pub fn derivative_of(
+    up: Result<Vec<f64>, Error>,
+    down: Result<Vec<f64>, Error>,
+    h: f64,
+) -> Result<DVector<f64>, Error> {
+    let (up, down) = (up?, down?);
     if up.len() != down.len() {
         return Err(err("derivative", "the map returned outputs of two lengths"));
     }

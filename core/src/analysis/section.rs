@@ -40,6 +40,7 @@
 //! first physics step with `x_hip ≥ 0`, with the state interpolated linearly to `x_hip = 0`
 //! between it and the step before.
 
+use crate::batch;
 use crate::contact::FootContact;
 use crate::control::Controller;
 use crate::control::Plant;
@@ -201,24 +202,28 @@ impl Section {
     pub fn step(&self, z: &[f64]) -> Result<Crossing, Error> {
         let mut w = self.walker(z)?;
         let (c, fall) = crossings(&mut w, 1, MAX_STEP_TIME);
-        match (c.first(), fall) {
-            (Some(c), _) => Ok(*c),
-            (None, Some(reason)) => Err(err("step", format!("the walker fell: {reason}"))),
-            (None, None) => Err(err(
-                "step",
-                format!("no MSM within {MAX_STEP_TIME} s after the section"),
-            )),
-        }
+        first_crossing(&c, fall)
     }
 
     /// The map's value as the machinery of [`super::maps`] takes it: the next state, then the
     /// gait indicators ([`INDICATORS`]).
     pub fn map(&self, z: &[f64]) -> Result<Vec<f64>, Error> {
-        let c = self.step(z)?;
-        let mut v = c.z.to_vec();
-        v.push(c.step_time);
-        v.push(c.step_length);
-        Ok(v)
+        self.step(z).map(|c| value(&c))
+    }
+
+    /// [`Section::step`] at each of `zs`, in their order, the walks taken together in a batch
+    /// ([`crate::batch`]): the same crossings, bit for bit.
+    pub fn step_many(&self, zs: &[Vec<f64>]) -> Vec<Result<Crossing, Error>> {
+        let jobs: Vec<_> = zs.iter().map(|z| (self, z.as_slice())).collect();
+        step_many(&jobs)
+    }
+
+    /// [`Section::map`] at each of `zs`, as [`Section::step_many`] walks them.
+    pub fn map_many(&self, zs: &[Vec<f64>]) -> Vec<Result<Vec<f64>, Error>> {
+        self.step_many(zs)
+            .into_iter()
+            .map(|c| c.map(|c| value(&c)))
+            .collect()
     }
 
     /// The MSM speed of section point `z`: the hip's horizontal speed in the world, m/s.
@@ -256,6 +261,47 @@ impl Section {
         out[9] -= b; // θ̇st2 = φ̇3 − φ̇2 with φ̇3 kept
         Ok(out)
     }
+}
+
+/// The map's value of a crossing: its state, then the gait indicators.
+pub fn value(c: &Crossing) -> Vec<f64> {
+    let mut v = c.z.to_vec();
+    v.push(c.step_time);
+    v.push(c.step_length);
+    v
+}
+
+/// A step of the map from its walk's crossings: the first, or why there is none.
+fn first_crossing(c: &[Crossing], fall: Option<String>) -> Result<Crossing, Error> {
+    match (c.first(), fall) {
+        (Some(c), _) => Ok(*c),
+        (None, Some(reason)) => Err(err("step", format!("the walker fell: {reason}"))),
+        (None, None) => Err(err(
+            "step",
+            format!("no MSM within {MAX_STEP_TIME} s after the section"),
+        )),
+    }
+}
+
+/// [`Section::step`] of each `(section, z)`, in their order, the walks taken together in a
+/// batch (the sections may differ: the gait sensitivity norm's ledges).
+pub fn step_many(jobs: &[(&Section, &[f64])]) -> Vec<Result<Crossing, Error>> {
+    let mut out: Vec<Option<Result<Crossing, Error>>> = (0..jobs.len()).map(|_| None).collect();
+    let mut walkers = Vec::with_capacity(jobs.len());
+    for (i, (sec, z)) in jobs.iter().enumerate() {
+        match sec.walker(z) {
+            Ok(w) => walkers.push((i, w)),
+            Err(e) => out[i] = Some(Err(e)),
+        }
+    }
+    let ids: Vec<usize> = walkers.iter().map(|w| w.0).collect();
+    let found = crossings_many(walkers.into_iter().map(|w| w.1).collect(), 1, MAX_STEP_TIME);
+    for (i, (c, fall)) in ids.into_iter().zip(found) {
+        out[i] = Some(first_crossing(&c, fall));
+    }
+    out.into_iter()
+        .map(|r| r.expect("every job has its result"))
+        .collect()
 }
 
 /// The reduced state of simulation state `s` (support foot at `x_c = s.q[0]`).
@@ -349,11 +395,65 @@ pub fn crossings(w: &mut Walker, n: usize, max_time: f64) -> (Vec<Crossing>, Opt
         }
         // A period holds at most one crossing: the next one is a step away.
     }
-    let fall = match &w.status {
+    (out, fall_reason(w))
+}
+
+/// [`crossings`] of each walker, in their order, the walks taken together in a batch
+/// ([`crate::batch`]): the same crossings and falls, bit for bit.
+pub fn crossings_many(
+    walkers: Vec<Walker>,
+    n: usize,
+    max_time: f64,
+) -> Vec<(Vec<Crossing>, Option<String>)> {
+    struct Many {
+        queue: std::iter::Enumerate<std::vec::IntoIter<Walker>>,
+        n: usize,
+        max_time: f64,
+        watch: Vec<Option<(Detector, f64)>>,
+        out: Vec<(Vec<Crossing>, Option<String>)>,
+    }
+    impl batch::Driver for Many {
+        type Walk = Walker;
+        fn next(&mut self) -> Option<(usize, Walker)> {
+            let (i, w) = self.queue.next()?;
+            self.watch[i] = Some((Detector::new(&w.sim), w.time() + self.max_time));
+            Some((i, w))
+        }
+        fn proceed(&mut self, id: usize, w: &Walker) -> bool {
+            let t_end = self.watch[id].as_ref().map_or(0.0, |d| d.1);
+            self.out[id].0.len() < self.n && w.time() < t_end
+        }
+        fn on_step(&mut self, id: usize, sim: &Sim, ev: StepEvent) {
+            if let Some((det, _)) = &mut self.watch[id] {
+                if let Some(c) = det.on_step(sim, ev) {
+                    self.out[id].0.push(c);
+                }
+            }
+        }
+        fn done(&mut self, id: usize, w: Walker) {
+            self.out[id].1 = fall_reason(&w);
+        }
+    }
+    let k = walkers.len();
+    let mut d = Many {
+        queue: walkers.into_iter().enumerate(),
+        n,
+        max_time,
+        watch: (0..k).map(|_| None).collect(),
+        out: (0..k)
+            .map(|_| (Vec::with_capacity(n.min(256)), None))
+            .collect(),
+    };
+    batch::drive::<_, { batch::LANES }>(&mut d);
+    d.out
+}
+
+/// Why a walker fell, if it did.
+fn fall_reason(w: &Walker) -> Option<String> {
+    match &w.status {
         crate::walk::Status::Fallen { reason, .. } => Some(reason.clone()),
         crate::walk::Status::Walking => None,
-    };
-    (out, fall)
+    }
 }
 
 #[cfg(test)]

@@ -39,7 +39,7 @@
 
 use super::bisect::{self, Threshold};
 use super::maps::{self, Multiplier, NewtonOptions};
-use super::section::{crossings, Section, COORDS, DIM, INDICATORS, SCALES};
+use super::section::{self, crossings, crossings_many, Section, COORDS, DIM, INDICATORS, SCALES};
 use crate::error::Error;
 use crate::metrics::SETTLE_STEPS;
 use crate::preset::{fragment, Preset};
@@ -414,9 +414,9 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
     let last = walk[opts.settle_steps - 1];
     let section = Section::new(&setup, last.x_c)?;
     let mut count = 0usize;
-    let mut f = |z: &[f64]| {
-        count += 1;
-        section.map(z)
+    let mut f = OneStep {
+        section: &section,
+        count: &mut count,
     };
 
     // 3: Newton.
@@ -458,7 +458,7 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         });
         // 6: the gait sensitivity norm.
         if radius < 1.0 {
-            match gsn(&section, &z, c.step_length, &j.jacobian, opts, &mut count) {
+            match gsn(&section, &z, c.step_length, &j.jacobian, opts, f.count) {
                 Ok(Some(g)) => {
                     r.gsn = Some(g.norm);
                     r.gsn_parts = Some(g);
@@ -501,10 +501,9 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         ));
     }
     if unstable_or_missing || walk_elsewhere {
-        let mut g = |z: &[f64]| {
-            count += 2;
-            let a = section.step(z)?;
-            section.map(&a.z)
+        let mut g = TwoSteps {
+            section: &section,
+            count: &mut count,
         };
         let start = walk[opts.settle_steps - 2].z;
         let n2 = maps::newton(&mut g, &start, &SCALES, &opts.newton)?;
@@ -562,27 +561,17 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
     if let (Some(fp), Some(true)) = (&r.fixed_point, r.stable) {
         let z = fp.state.0;
         let v_star = fp.msm_speed_mps;
-        let returns = |dv: f64, count: &mut usize| -> Result<bool, Error> {
-            *count += 1;
-            let Ok(zp) = section.with_msm_speed(&z, dv) else {
-                return Ok(false);
-            };
-            let Ok(mut w) = section.walker(&zp) else {
-                return Ok(false);
-            };
-            let n = opts.basin_steps;
-            let (c, fall) = crossings(&mut w, n, n as f64 * super::section::MAX_STEP_TIME);
-            Ok(fall.is_none()
-                && c.len() == n
-                && c[n - 5..]
-                    .iter()
-                    .all(|c| (c.msm_speed - v_star).abs() <= opts.basin_tol_mps))
-        };
         let res = opts.basin_resolution_mps;
         let start = (res * 8.0).min(1.5);
-        let faster = bisect::largest_passing(|x| returns(x, &mut count), start, 1.5, res)?;
         let slower_max = (v_star - res).max(start);
-        let slower = bisect::largest_passing(|x| returns(-x, &mut count), start, slower_max, res)?;
+        let [faster, slower] = basin_edges(
+            &section,
+            &z,
+            v_star,
+            opts,
+            [(start, 1.5, res), (start, slower_max, res)],
+            &mut count,
+        )?;
         r.basin_msm_speed_mps = Some([v_star - slower.passed, v_star + faster.passed]);
         if slower.passed == 0.0 || faster.passed == 0.0 {
             r.notes.push(format!(
@@ -599,13 +588,18 @@ pub fn analyse(p: &Preset, opts: &StabilityOptions) -> Result<StabilityReport, E
         let lo = (v_star - slower.failed.unwrap_or(slower.passed) - 0.05).max(0.05);
         let hi = v_star + faster.failed.unwrap_or(faster.passed) + 0.05;
         let n = opts.return_map_points.max(2);
+        let mut points = Vec::with_capacity(n);
         for i in 0..n {
             let v = lo + (hi - lo) * i as f64 / (n - 1) as f64;
             count += 1;
             if let Ok(zp) = section.with_msm_speed(&z, v - v_star) {
-                if let Ok(c) = section.step(&zp) {
-                    r.return_map.push([v, c.msm_speed]);
-                }
+                points.push((v, zp.to_vec()));
+            }
+        }
+        let zs: Vec<Vec<f64>> = points.iter().map(|p| p.1.clone()).collect();
+        for ((v, _), c) in points.iter().zip(section.step_many(&zs)) {
+            if let Ok(c) = c {
+                r.return_map.push([*v, c.msm_speed]);
             }
         }
     }
@@ -678,7 +672,11 @@ pub fn fixed_point(p: &Preset, opts: &StabilityOptions) -> Result<QuickFixedPoin
     }
     let last = walk[opts.settle_steps - 1];
     let section = Section::new(&setup, last.x_c)?;
-    let mut f = |z: &[f64]| section.map(z);
+    let mut count = 0;
+    let mut f = OneStep {
+        section: &section,
+        count: &mut count,
+    };
     let newton = maps::newton(&mut f, &last.z, &SCALES, &opts.newton)?;
     q.residual = Some(newton.residual);
     if !(newton.converged || newton.residual <= ROUGH_TOL) {
@@ -704,6 +702,114 @@ pub fn fixed_point(p: &Preset, opts: &StabilityOptions) -> Result<QuickFixedPoin
     Ok(q)
 }
 
+/// The step-to-step map of a section as the machinery of [`maps`] takes it, counting its
+/// evaluations; a Jacobian's points walk together in a batch.
+struct OneStep<'a> {
+    section: &'a Section,
+    count: &'a mut usize,
+}
+
+impl maps::Map for OneStep<'_> {
+    fn eval(&mut self, z: &[f64]) -> Result<Vec<f64>, Error> {
+        *self.count += 1;
+        self.section.map(z)
+    }
+    fn eval_many(&mut self, zs: &[Vec<f64>]) -> Vec<Result<Vec<f64>, Error>> {
+        *self.count += zs.len();
+        self.section.map_many(zs)
+    }
+}
+
+/// Two steps of the map (the 2-step cycle), counted as two evaluations each.
+struct TwoSteps<'a> {
+    section: &'a Section,
+    count: &'a mut usize,
+}
+
+impl maps::Map for TwoSteps<'_> {
+    fn eval(&mut self, z: &[f64]) -> Result<Vec<f64>, Error> {
+        *self.count += 2;
+        let a = self.section.step(z)?;
+        self.section.map(&a.z)
+    }
+    fn eval_many(&mut self, zs: &[Vec<f64>]) -> Vec<Result<Vec<f64>, Error>> {
+        *self.count += 2 * zs.len();
+        let first = self.section.step_many(zs);
+        let ok: Vec<Vec<f64>> = first.iter().flatten().map(|c| c.z.to_vec()).collect();
+        let mut second = self.section.map_many(&ok).into_iter();
+        first
+            .into_iter()
+            .map(|a| match a {
+                Ok(_) => second.next().expect("a second step for each first"),
+                Err(e) => Err(e),
+            })
+            .collect()
+    }
+}
+
+/// The basin's two edges along the MSM speed from fixed point `z` (speed `v_star`): the largest
+/// speed-up and slow-down (bisections `(start, max, resolution)` each) from which the walk
+/// returns to within `basin_tol_mps` of `v_star` over its last 5 of `basin_steps` steps. The two
+/// bisections try their values in lockstep, each round's walks together in one batch; each tries
+/// what it would alone.
+fn basin_edges(
+    section: &Section,
+    z: &[f64; DIM],
+    v_star: f64,
+    opts: &StabilityOptions,
+    ranges: [(f64, f64, f64); 2],
+    count: &mut usize,
+) -> Result<[Threshold; 2], Error> {
+    let mut b = [
+        bisect::Bisection::new(ranges[0].0, ranges[0].1, ranges[0].2)?,
+        bisect::Bisection::new(ranges[1].0, ranges[1].1, ranges[1].2)?,
+    ];
+    let sign = [1.0, -1.0];
+    let n = opts.basin_steps;
+    loop {
+        let tests: Vec<(usize, f64)> = (0..2)
+            .filter_map(|k| match b[k].next() {
+                bisect::Next::Test(x) => Some((k, sign[k] * x)),
+                bisect::Next::Done(_) => None,
+            })
+            .collect();
+        if tests.is_empty() {
+            break;
+        }
+        *count += tests.len();
+        // A speed that cannot be set, or a walker that cannot start there, does not return.
+        let walkers: Vec<(usize, crate::walk::Walker)> = tests
+            .iter()
+            .filter_map(|&(k, dv)| {
+                let zp = section.with_msm_speed(z, dv).ok()?;
+                section.walker(&zp).ok().map(|w| (k, w))
+            })
+            .collect();
+        let mut passed = [false; 2];
+        let ks: Vec<usize> = walkers.iter().map(|w| w.0).collect();
+        let walks = crossings_many(
+            walkers.into_iter().map(|w| w.1).collect(),
+            n,
+            n as f64 * section::MAX_STEP_TIME,
+        );
+        for (k, (c, fall)) in ks.into_iter().zip(walks) {
+            passed[k] = fall.is_none()
+                && c.len() == n
+                && c[n - 5..]
+                    .iter()
+                    .all(|c| (c.msm_speed - v_star).abs() <= opts.basin_tol_mps);
+        }
+        for (k, _) in tests {
+            b[k].record(passed[k]);
+        }
+    }
+    let done = |b: &bisect::Bisection| match b.next() {
+        bisect::Next::Done(t) => t,
+        bisect::Next::Test(_) => unreachable!("the loop ends when both are done"),
+    };
+    Ok([done(&b[0]), done(&b[1])])
+}
+
 /// The gait sensitivity norm at fixed point `z` whose step is `step_length` long, with `jac`
 /// the checked Jacobian (state and the two indicators by state).
 fn gsn(
@@ -718,12 +824,27 @@ fn gsn(
         return Ok(None);
     }
     let half = 0.5 * step_length;
-    let mut disturbed = |e: f64| -> Result<Vec<f64>, Error> {
-        *count += 1;
+    let h = opts.gsn_height_m;
+    let on = |e: f64| {
         let (terrain, riser) = ledge(e);
-        section.on(terrain, riser - half)?.map(z)
+        section.on(terrain, riser - half)
     };
-    let col = maps::derivative(&mut disturbed, opts.gsn_height_m)?;
+    // maps::derivative's f(+h), then f(−h), both walks in one batch (and counted as it counts
+    // them: the second only when the first is defined).
+    let (up, down) = match (on(h), on(-h)) {
+        (Ok(a), Ok(b)) => {
+            let mut v = section::step_many(&[(&a, &z[..]), (&b, &z[..])]).into_iter();
+            let (up, down) = (v.next().expect("two steps"), v.next().expect("two steps"));
+            (
+                up.map(|c| section::value(&c)),
+                down.map(|c| section::value(&c)),
+            )
+        }
+        (Ok(a), Err(e)) => (a.map(z), Err(e)),
+        (Err(e), _) => (Err(e), Err(err("gsn", "not reached"))),
+    };
+    *count += if up.is_ok() { 2 } else { 1 };
+    let col = maps::derivative_of(up, down, h)?;
     let b = DVector::from_iterator(DIM, col.iter().take(DIM).copied());
     let d = DVector::from_iterator(INDICATORS.len(), col.iter().skip(DIM).copied());
     let a = maps::state_block(jac, DIM);
