@@ -14,9 +14,10 @@
 
 use crate::dynamics::ModelLanes;
 use crate::error::Error;
+use crate::metrics::Summary;
 use crate::model::Model;
 use crate::preset::Preset;
-use crate::run::{events_within, Run};
+use crate::run::{duration, events_within, resolve, Run};
 use crate::sample::Sample;
 use crate::sim::{step_lanes, Sim, StepEvent};
 use crate::walk::Walker;
@@ -194,6 +195,29 @@ pub fn walk_many(
     );
     out.into_iter()
         .map(|r| r.expect("every job comes back from the batch"))
+        .collect()
+}
+
+/// [`crate::run::summary`] for many links (or built-in names), each with its duration (`None`:
+/// the link's stop time, else 20 s): the summaries in their order, the walks taken together.
+pub fn summaries(links: &[(&str, Option<f64>)]) -> Vec<Result<Summary, Error>> {
+    let mut out: Vec<Option<Result<Summary, Error>>> = links.iter().map(|_| None).collect();
+    let mut jobs = Vec::with_capacity(links.len());
+    let mut ids = Vec::with_capacity(links.len());
+    for (i, (link, d)) in links.iter().enumerate() {
+        match resolve(link).and_then(|p| duration(&p, *d).map(|d| (p, d))) {
+            Ok(job) => {
+                jobs.push(job);
+                ids.push(i);
+            }
+            Err(e) => out[i] = Some(Err(e)),
+        }
+    }
+    for (i, w) in ids.into_iter().zip(walk_many(&jobs, |_, _| {})) {
+        out[i] = Some(w.map(|w| w.summary()));
+    }
+    out.into_iter()
+        .map(|r| r.expect("every link has its summary"))
         .collect()
 }
 

@@ -564,7 +564,8 @@ pub fn step_lanes<const N: usize>(
     let mut out = [const { None }; N];
     for (slot, o) in sims.iter_mut().zip(out.iter_mut()) {
         if let Some(sim) = slot {
-            if sim.params.integrator != Integrator::SemiImplicitEuler {
+            // One lane is the scalar step itself.
+            if N == 1 || sim.params.integrator != Integrator::SemiImplicitEuler {
                 *o = Some(sim.step());
                 *slot = None;
             }
@@ -581,18 +582,17 @@ pub fn step_lanes<const N: usize>(
             Some(s) => &**s,
             None => sims[first].as_deref().expect("the first walker"),
         });
-        let lane = |f: &dyn Fn(&Sim) -> f64| Lanes(std::array::from_fn(|i| f(src[i])));
         let tau: [[f64; 4]; N] =
             std::array::from_fn(|i| src[i].torques.to_roles(src[i].state.support));
-        let sn = std::array::from_fn(|k| lane(&|s| s.data.pose.sin[k]));
-        let cs = std::array::from_fn(|k| lane(&|s| s.data.pose.cos[k]));
-        let qd = std::array::from_fn(|k| lane(&|s| s.state.qd[k]));
+        let sn = std::array::from_fn(|k| lane(&src, |s| s.data.pose.sin[k]));
+        let cs = std::array::from_fn(|k| lane(&src, |s| s.data.pose.cos[k]));
+        let qd = std::array::from_fn(|k| lane(&src, |s| s.state.qd[k]));
         let t = std::array::from_fn(|k| Lanes(std::array::from_fn(|i| tau[i][k])));
-        let f_st = std::array::from_fn(|k| lane(&|s| s.data.contact_st.force[k]));
-        let f_sw = std::array::from_fn(|k| lane(&|s| s.data.contact_sw.force[k]));
+        let f_st = std::array::from_fn(|k| lane(&src, |s| s.data.contact_st.force[k]));
+        let f_sw = std::array::from_fn(|k| lane(&src, |s| s.data.contact_sw.force[k]));
         let pushed: [bool; N] = std::array::from_fn(|i| src[i].external.is_some());
         let f_ext = pushed.contains(&true).then(|| {
-            let f = std::array::from_fn(|k| lane(&|s| s.external.map_or(0.0, |f| f[k])));
+            let f = std::array::from_fn(|k| lane(&src, |s| s.external.map_or(0.0, |f| f[k])));
             (f, pushed)
         });
         solve(body, &sn, &cs, &qd, &t, f_st, f_sw, f_ext)
@@ -610,6 +610,12 @@ pub fn step_lanes<const N: usize>(
         *o = Some(sim.finish_step(&saved, a));
     }
     out
+}
+
+/// One number of each walker, as a lane vector.
+#[inline(always)]
+fn lane<const N: usize>(src: &[&Sim; N], f: impl Fn(&Sim) -> f64) -> Lanes<N> {
+    Lanes(std::array::from_fn(|i| f(src[i])))
 }
 
 /// Integrated variables, for the RK4 stages.

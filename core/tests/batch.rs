@@ -258,3 +258,19 @@ fn a_job_that_cannot_start_comes_back_as_its_error() {
     assert_eq!(got[0].as_ref().unwrap().samples(), 500);
     assert_eq!(got[2].as_ref().unwrap().samples(), 300);
 }
+
+#[test]
+fn summaries_of_links_are_their_single_runs() {
+    let links = [
+        ("paper", Some(1.5)),
+        ("v=1&preset=flat&until=1.2", None),
+        ("no-such-preset", None),
+        ("v=1&preset=rough-steps&e=0.5:push=-80,0,0.1", Some(2.0)),
+    ];
+    let got = batch::summaries(&links);
+    for ((link, d), g) in links.iter().zip(&got) {
+        let want = run::summary(link, *d);
+        assert_eq!(format!("{want:?}"), format!("{g:?}"), "{link}");
+    }
+    assert!(got[2].is_err());
+}
