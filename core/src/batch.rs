@@ -22,9 +22,13 @@ use crate::sample::Sample;
 use crate::sim::{step_lanes, Sim, StepEvent};
 use crate::walk::Walker;
 
-/// Walks per batch: four lanes keep the solver's chains of divisions busy on two-wide SIMD
-/// (SSE2, WebAssembly `simd128`) without running out of registers (docs/performance.md).
-pub const LANES: usize = 4;
+/// Walks per batch. Natively four: the lanes' solver runs on SIMD registers (two-wide SSE2 in a
+/// default x86-64 build, wider with AVX) and four walkers give it enough independent work.
+/// In WebAssembly one: V8 runs the lanes' solver slower than four single walkers (with and
+/// without `simd128`, docs/performance.md), so there a batch is the scalar step with the
+/// batch's refilling. Only the speed differs: every width gives every walk the bits of its
+/// single walk (the tests walk the pins at both widths).
+pub const LANES: usize = if cfg!(target_arch = "wasm32") { 1 } else { 4 };
 
 /// A walk a batch can advance: a [`Walker`], or a [`Run`] (a walker with its events).
 pub trait Walk {

@@ -562,10 +562,15 @@ pub fn step_lanes<const N: usize>(
     mut sims: [Option<&mut Sim>; N],
 ) -> [Option<Result<StepEvent, Divergence>>; N] {
     let mut out = [const { None }; N];
+    // A lone walker takes the scalar step itself: the lanes cost the same for one as for N.
+    let euler = |s: &Option<&mut Sim>| {
+        s.as_ref()
+            .is_some_and(|s| s.params.integrator == Integrator::SemiImplicitEuler)
+    };
+    let alone = sims.iter().filter(|s| euler(s)).count() <= 1;
     for (slot, o) in sims.iter_mut().zip(out.iter_mut()) {
         if let Some(sim) = slot {
-            // One lane is the scalar step itself.
-            if N == 1 || sim.params.integrator != Integrator::SemiImplicitEuler {
+            if alone || sim.params.integrator != Integrator::SemiImplicitEuler {
                 *o = Some(sim.step());
                 *slot = None;
             }

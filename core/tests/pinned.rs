@@ -164,5 +164,49 @@ fn batched_walks_keep_the_pinned_trajectories() {
             ));
         }
     }
+    // A batch one lane wide (WebAssembly's width).
+    for ((link, h, _), hash) in pins.iter().zip(widths::<1>(&jobs)) {
+        if hash != *h {
+            failures.push(format!("{link}: one lane {hash}, pinned {h}"));
+        }
+    }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The trace hashes of `jobs` walked `N` at a time.
+fn widths<const N: usize>(jobs: &[(biped_core::preset::Preset, f64)]) -> Vec<String> {
+    struct Pins {
+        queue: Vec<(usize, Run, u64)>,
+        ends: Vec<u64>,
+        out: Vec<String>,
+    }
+    impl batch::Driver for Pins {
+        type Walk = Run;
+        fn next(&mut self) -> Option<(usize, Run)> {
+            let (i, r, end) = self.queue.pop()?;
+            self.ends[i] = end;
+            Some((i, r))
+        }
+        fn proceed(&mut self, id: usize, w: &biped_core::walk::Walker) -> bool {
+            w.samples() < self.ends[id]
+        }
+        fn done(&mut self, id: usize, r: Run) {
+            self.out[id] = format!("{:016x}", r.walker().trace_hash());
+        }
+    }
+    let mut d = Pins {
+        queue: jobs
+            .iter()
+            .enumerate()
+            .map(|(i, (p, t))| {
+                let r = Run::new(p).unwrap();
+                let end = r.end_sample(*t);
+                (i, r, end)
+            })
+            .collect(),
+        ends: vec![0; jobs.len()],
+        out: vec![String::new(); jobs.len()],
+    };
+    batch::drive::<_, N>(&mut d);
+    d.out
 }
