@@ -20,6 +20,7 @@ use crate::preset::Preset;
 use crate::run::{duration, events_within, resolve, Run};
 use crate::sample::Sample;
 use crate::sim::{step_lanes, Sim, StepEvent};
+use crate::trace::TraceHash;
 use crate::walk::Walker;
 
 /// Walks per batch. Natively four: the lanes' solver runs on SIMD registers (two-wide SSE2 in a
@@ -96,6 +97,19 @@ pub fn drive<D: Driver, const N: usize>(d: &mut D) {
         if lanes.iter().all(Option::is_none) {
             return;
         }
+        let mut k = 0;
+        let hashes = lanes.each_mut().map(|lane| {
+            let s = samples[k].as_ref();
+            k += 1;
+            match (lane, s) {
+                (Some((_, w)), Some(s)) => {
+                    let (h, state) = w.walker_mut().hash_parts();
+                    Some((h, s, state))
+                }
+                _ => None,
+            }
+        });
+        TraceHash::add_samples(hashes);
         let mut left = [0usize; N];
         for i in 0..N {
             if let (Some(_), Some((_, w))) = (samples[i], &lanes[i]) {
@@ -150,7 +164,8 @@ fn begin<D: Driver>(
         let (id, w) = lane.as_mut()?;
         if !w.walker().fallen() && d.proceed(*id, w.walker()) {
             w.begin_sample();
-            if let Some(s) = w.walker_mut().begin_period() {
+            // Hashed by the caller, all lanes together.
+            if let Some(s) = w.walker_mut().begin_period_unhashed() {
                 return Some(s);
             }
         }

@@ -291,6 +291,28 @@ pub fn csv_row(out: &mut String, s: &Sample) {
     out.push('\n');
 }
 
+/// Words of one sample in the trace hash.
+const SAMPLE_WORDS: usize = 22;
+
+/// The words a sample adds to the trace hash, in order: time, q, q̇, both ground deformations,
+/// the support side, the applied torques.
+fn sample_words(s: &Sample, state: &State) -> [u64; SAMPLE_WORDS] {
+    let mut w = [0; SAMPLE_WORDS];
+    w[0] = s.time.to_bits();
+    for k in 0..7 {
+        w[1 + k] = s.q[k].to_bits();
+        w[8 + k] = s.qd[k].to_bits();
+    }
+    w[15] = state.contact_st.u.to_bits();
+    w[16] = state.contact_sw.u.to_bits();
+    w[17] = s.support.index() as u64;
+    w[18] = s.torques.hip[0].to_bits();
+    w[19] = s.torques.hip[1].to_bits();
+    w[20] = s.torques.knee[0].to_bits();
+    w[21] = s.torques.knee[1].to_bits();
+    w
+}
+
 /// FNV-1a, 64 bit, over the little-endian bytes of every sample's full state (time, q, q̇,
 /// ground deformations, support side) and applied torques. Any difference in any bit of the
 /// trajectory changes it.
@@ -327,15 +349,32 @@ impl TraceHash {
 
     /// Adds one sample.
     pub fn add_sample(&mut self, s: &Sample, state: &State) {
-        self.f(s.time);
-        for v in s.q.iter().chain(s.qd.iter()) {
-            self.f(*v);
+        for w in sample_words(s, state) {
+            self.word(w);
         }
-        self.f(state.contact_st.u);
-        self.f(state.contact_sw.u);
-        self.word(s.support.index() as u64);
-        for v in s.torques.hip.iter().chain(s.torques.knee.iter()) {
-            self.f(*v);
+    }
+
+    /// [`TraceHash::add_sample`] for several walks at once, each hash its own sample: the
+    /// same bytes into each hash, the hashes' chains of multiplications interleaved (a batch
+    /// of walks hashes its samples together).
+    pub fn add_samples<const N: usize>(mut items: [Option<(&mut TraceHash, &Sample, &State)>; N]) {
+        let words: [[u64; SAMPLE_WORDS]; N] = std::array::from_fn(|i| match &items[i] {
+            Some((_, s, state)) => sample_words(s, state),
+            None => [0; SAMPLE_WORDS],
+        });
+        let mut h: [u64; N] = std::array::from_fn(|i| items[i].as_ref().map_or(0, |x| x.0 .0));
+        for w in 0..SAMPLE_WORDS {
+            for byte in 0..8 {
+                for i in 0..N {
+                    h[i] ^= (words[i][w] >> (8 * byte)) & 0xff;
+                    h[i] = h[i].wrapping_mul(Self::PRIME);
+                }
+            }
+        }
+        for (item, v) in items.iter_mut().zip(h) {
+            if let Some((hash, _, _)) = item {
+                hash.0 = v;
+            }
         }
     }
 

@@ -254,6 +254,14 @@ impl Walker {
     /// The start of a control period (the part before its physics steps): the controller's
     /// torques from the sensors, the sample with its hash and metrics. `None` once fallen.
     pub(crate) fn begin_period(&mut self) -> Option<Sample> {
+        let sample = self.begin_period_unhashed()?;
+        self.hash.add_sample(&sample, &self.sim.state);
+        Some(sample)
+    }
+
+    /// [`Walker::begin_period`] but for the trace hash, which the caller adds (a batch hashes
+    /// its walkers' samples together: [`TraceHash::add_samples`]).
+    pub(crate) fn begin_period_unhashed(&mut self) -> Option<Sample> {
         if self.fallen() {
             return None;
         }
@@ -268,9 +276,13 @@ impl Walker {
         self.sim
             .set_torques(JointTorques::from_roles(&tau, support));
         let sample = self.sample(&sensors);
-        self.hash.add_sample(&sample, &self.sim.state);
         self.metrics.on_sample(&sample, &self.sim);
         Some(sample)
+    }
+
+    /// The trace hash with the state it hashes (for the batch's [`TraceHash::add_samples`]).
+    pub(crate) fn hash_parts(&mut self) -> (&mut TraceHash, &State) {
+        (&mut self.hash, &self.sim.state)
     }
 
     /// One physics step of the period taken: its metrics, and the event for an observer; a
