@@ -303,8 +303,9 @@ impl Sim {
 
     /// Advances one step of `params.dt`.
     pub fn step(&mut self) -> Result<StepEvent, Divergence> {
-        // Only the state is kept for a refused step; its derived data is recomputed then.
-        let saved = self.state;
+        // Only the integrated variables are kept for a refused step; its derived data is
+        // recomputed then.
+        let saved = Integrated::of(&self.state);
         let tau = self.torques.to_roles(self.state.support);
         let dt = self.params.dt;
         match self.params.integrator {
@@ -331,7 +332,7 @@ impl Sim {
                 self.finish_step(&saved, qdd)
             }
             Integrator::Rk4 => {
-                let s = &saved;
+                let s = &self.state.clone();
                 let k1 = self.derivatives_cached(&tau);
                 let y0 = Y::of(s);
                 let y1 = y0.advance(&y0, &k1, 0.5 * dt);
@@ -359,7 +360,7 @@ impl Sim {
     /// Stage 3 after the integration has written the new state: the time, then the new state's
     /// data and events, or the refusal of a step that diverged (the state goes back to `saved`).
     #[inline]
-    fn finish_step(&mut self, saved: &State, qdd: [f64; NQ]) -> Result<StepEvent, Divergence> {
+    fn finish_step(&mut self, saved: &Integrated, qdd: [f64; NQ]) -> Result<StepEvent, Divergence> {
         let time = saved.time + self.params.dt;
         self.state.time = time;
         match self.post_step() {
@@ -368,7 +369,7 @@ impl Sim {
                 Ok(ev)
             }
             Err(reason) => {
-                self.state = *saved;
+                saved.restore(&mut self.state);
                 self.derive();
                 Err(Divergence { time, reason })
             }
@@ -476,7 +477,7 @@ impl Sim {
     fn post_step(&mut self) -> Result<StepEvent, String> {
         check_finite(&self.state)?;
         self.derive();
-        self.adopt_faces();
+        // Refused before anything but the integrated variables has changed (see `Integrated`).
         for (name, c) in [
             ("support", &self.data.contact_st),
             ("swing", &self.data.contact_sw),
@@ -488,6 +489,7 @@ impl Sim {
                 ));
             }
         }
+        self.adopt_faces();
         if !self.data.contact_sw.in_contact {
             self.state.swing_airborne = true;
             return Ok(StepEvent::None);
@@ -604,7 +606,7 @@ pub fn step_lanes<const N: usize>(
     };
     for (i, (slot, o)) in sims.iter_mut().zip(out.iter_mut()).enumerate() {
         let Some(sim) = slot else { continue };
-        let saved = sim.state;
+        let saved = Integrated::of(&sim.state);
         let a = qdd.map(|v| v.0[i]);
         let d = &sim.data;
         let u_dot = [d.contact_st.u_dot, d.contact_sw.u_dot];
@@ -615,6 +617,36 @@ pub fn step_lanes<const N: usize>(
         *o = Some(sim.finish_step(&saved, a));
     }
     out
+}
+
+/// What a step changes before its stage 3 can refuse it (the time, `q`, `q̇` and the ground
+/// deformations): what a refused step puts back. Faces, roles and the swing foot's flag change
+/// only once the step is accepted.
+#[derive(Clone, Copy)]
+struct Integrated {
+    time: f64,
+    q: [f64; NQ],
+    qd: [f64; NQ],
+    u: [f64; 2],
+}
+
+impl Integrated {
+    #[inline(always)]
+    fn of(s: &State) -> Self {
+        Self {
+            time: s.time,
+            q: s.q,
+            qd: s.qd,
+            u: [s.contact_st.u, s.contact_sw.u],
+        }
+    }
+
+    fn restore(&self, s: &mut State) {
+        s.time = self.time;
+        s.q = self.q;
+        s.qd = self.qd;
+        [s.contact_st.u, s.contact_sw.u] = self.u;
+    }
 }
 
 /// One number of each walker, as a lane vector.
