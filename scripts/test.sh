@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the project: formatting, lints, native unit and behaviour tests (release
 # mode: the reproduction tests simulate many 20-s walks), the WASM build, its size budget and a
-# wasm32 clippy pass, its Node.js smoke test, and the browser tests in headless Chromium.
+# wasm32 clippy pass, its Node.js smoke test, and the browser tests in headless Chromium; the
+# Python package with pytest (scripts/test-python.sh).
 # Installs what a fresh machine lacks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,10 +17,16 @@ step "clippy"
 cargo clippy --workspace --all-targets --release -- -D warnings
 
 step "native tests"
-cargo test --workspace --release
+cargo test --workspace --release -- --skip fault_
+
+step "faults: full disk, closed pipes, SIGKILL + --resume, tampered shards, slow clients (docs/reliability.md)"
+cargo test --workspace --release -- fault_
 
 step "engine: biped sweep shards as Ray tasks on a local cluster, merged = single process"
 scripts/test-engine.sh
+
+step "python: pip install ./python (maturin) and pytest (hashes and trace.csv as the CLI's, errors, Gymnasium check_env, the MJCF in MuJoCo)"
+scripts/test-python.sh
 
 step "web: setup (WASM toolchain, npm packages, Chromium; quiet when present)"
 scripts/setup.sh
@@ -43,8 +50,14 @@ step "web: clippy for wasm32 (the build's toolchain, scripts/clippy_wasm/clippy.
 step "web: Node.js smoke test of the WASM core (same hashes as native)"
 (cd tests/web && node --test node-smoke.test.mjs)
 
+step "web: type-check web/main.js and the browser tests against web/biped.d.ts (tsc)"
+(cd tests/web && npx --no-install tsc -p .)
+
 step "web: browser tests (headless Chromium: WebGPU, WebGL2, error pages)"
 (cd tests/web && node --test --test-concurrency=1 browser.test.mjs tuner.test.mjs)
+
+step "web: the tuning loop: edits, drags, A/B windows, layout, banners, run library, renderer (WebGPU, WebGL2)"
+(cd tests/web && node --test --test-concurrency=1 loop.test.mjs)
 
 step "web: robustness map in Web Workers (WebGPU, WebGL2)"
 (cd tests/web && node --test --test-concurrency=1 map.test.mjs)

@@ -21,7 +21,7 @@ use crate::run::{duration, events_within, resolve, Run};
 use crate::sample::Sample;
 use crate::sim::{step_lanes, Sim, StepEvent};
 use crate::trace::TraceHash;
-use crate::walk::Walker;
+use crate::walk::{Actuation, Walker};
 
 /// Walks per batch. Natively four: the lanes' solver runs on SIMD registers (two-wide SSE2 in a
 /// default x86-64 build, wider with AVX) and four walkers give it enough independent work.
@@ -165,7 +165,7 @@ fn begin<D: Driver>(
         if !w.walker().fallen() && d.proceed(*id, w.walker()) {
             w.begin_sample();
             // Hashed by the caller, all lanes together.
-            if let Some(s) = w.walker_mut().begin_period_unhashed() {
+            if let Some(s) = w.walker_mut().begin_period_unhashed(Actuation::Controller) {
                 return Some(s);
             }
         }

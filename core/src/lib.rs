@@ -6,9 +6,9 @@
 //! No I/O, no UI, no threads, no platform-dependent floating point: every transcendental
 //! function comes from `libm`, so the same inputs give the same bits natively and in
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
-//! `error`, `lanes` → `model` → `dynamics` → `terrain` → `contact` → `sim` → `control` → `sample` →
-//! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `batch` → `compare`, `scenarios`,
-//! `sweep`, `timeline` → `analysis`.
+//! `error`, `lanes` → `model` → `dynamics`, `mjcf` → `terrain` → `contact` → `sim` → `control` →
+//! `sample` → `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `batch` → `compare`,
+//! `scenarios`, `sweep`, `timeline` → `analysis` → `tune` → `jobs`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -20,8 +20,10 @@ pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod events;
+pub mod jobs;
 pub mod lanes;
 pub mod metrics;
+pub mod mjcf;
 pub mod model;
 pub mod preset;
 pub mod run;
@@ -32,6 +34,7 @@ pub mod sweep;
 pub mod terrain;
 pub mod timeline;
 pub mod trace;
+pub mod tune;
 pub mod walk;
 
 pub use error::Error;

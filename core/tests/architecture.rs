@@ -8,7 +8,7 @@ use std::path::Path;
 const LAYERS: &[&[&str]] = &[
     &["error", "lanes"],
     &["model"],
-    &["dynamics"],
+    &["dynamics", "mjcf"],
     &["terrain"],
     &["contact"],
     &["sim"],
@@ -22,6 +22,8 @@ const LAYERS: &[&[&str]] = &[
     &["batch"],
     &["compare", "scenarios", "sweep", "timeline"],
     &["analysis"],
+    &["tune"],
+    &["jobs"],
 ];
 
 fn layer(module: &str) -> Option<usize> {

@@ -23,6 +23,7 @@ import {
   openApp,
   sleep,
   startServer,
+  assertLaunchedBackend,
 } from './common.mjs';
 
 /** SwiftShader is slow (first frame 1–2 s, frames of 100 ms and more): generous timeouts. */
@@ -46,7 +47,12 @@ before(async () => {
 after(() => server?.stop());
 
 /** A fresh context and page at the site (with HASH), recording every error it reports. */
-const openPage = (browser, hash = '', { route } = {}) => openApp(browser, server.url, hash, { viewport: VIEWPORT, route });
+/**
+ * @param {import('playwright-core').Browser} browser
+ * @param {string} [hash]
+ * @param {{route?: (c: import('playwright-core').BrowserContext) => Promise<unknown>}} [opts]
+ */
+const openPage = (browser, hash = '', opts = {}) => openApp(browser, server.url, hash, { viewport: VIEWPORT, route: opts.route });
 
 const state = async (page) => JSON.parse(await page.evaluate(() => window.biped.state()));
 
@@ -70,6 +76,7 @@ async function waitReady(page) {
   await until(page, () => window.biped.ready() || window.biped.failure() !== null, null, 'the first frame', T_READY);
   const failure = await page.evaluate(() => window.biped.failure());
   assert.equal(failure, null, `the page could not start: ${JSON.stringify(failure)}`);
+  await assertLaunchedBackend(page);
 }
 
 async function visibleText(page, selector) {
@@ -141,18 +148,25 @@ for (const backend of BACKENDS) {
         window.biped.plots(false);
         window.biped.reset();
       });
-      await sleep(1500);
+      // A first picture once the restarted walk runs, then pictures until the scene has moved
+      // (a condition, not a sleep: a loaded machine draws fewer frames a second).
+      await until(page, () => JSON.parse(window.biped.state()).time_s > 0.2, null, 'the walk to start');
       const a = await decodePng(await page.screenshot());
-      await until(page, (t) => JSON.parse(window.biped.state()).time_s > t, 0.6, 'the walk to go on');
-      await sleep(1500);
-      const bPng = await page.screenshot();
-      fs.writeFileSync(path.join(ARTIFACTS, `${backend}-scene.png`), bPng);
-      const b = await decodePng(bPng);
       const scene = { x: VIEWPORT.width * 0.3, y: VIEWPORT.height * 0.2, width: VIEWPORT.width * 0.4, height: VIEWPORT.height * 0.75 };
+      let b = a;
+      let moved = 0;
+      let bPng = null;
+      const tMove = Date.now();
+      while (moved < 200 && Date.now() - tMove < 60_000) {
+        await until(page, (t) => JSON.parse(window.biped.state()).time_s > t + 0.3, (await state(page)).time_s, 'the walk to go on');
+        bPng = await page.screenshot();
+        b = await decodePng(bPng);
+        moved = changedPixels(a, b, scene);
+      }
+      fs.writeFileSync(path.join(ARTIFACTS, `${backend}-scene.png`), bPng);
       const st = colourStats(b, scene);
       assert.ok(st.distinct >= 8, `the scene has ${st.distinct} colours`);
-      const moved = changedPixels(a, b, scene);
-      assert.ok(moved >= 200, `only ${moved} pixels of the scene changed in 1.5 s of walking`);
+      assert.ok(moved >= 200, `only ${moved} pixels of the scene changed in a minute of walking`);
       await page.evaluate(() => window.biped.plots(true));
     });
 
@@ -230,7 +244,9 @@ for (const backend of BACKENDS) {
         assert.equal(back.scrubbed, true);
         assert.ok(Math.abs(back.view_time_s - tBack) < 1e-6, `viewing ${back.view_time_s}, asked ${tBack}`);
         assert.equal(back.view_trace_hash, cliRun(`v=1&preset=paper&until=${tBack}`).trace_hash, 'the scrubbed state is the run at that time');
-        // Change K_v there: an event at that time, the poke after it dropped (a fork).
+        // Fork there and change K_v: an event at that time, the poke after it dropped.
+        await page.evaluate(() => window.biped.fork(true));
+        assert.equal((await state(page)).fork_armed, true);
         assert.equal(await page.evaluate(() => window.biped.set('kv', '1.2')), '');
         const forked = await state(page);
         assert.equal(forked.scrubbed, false);
@@ -244,6 +260,8 @@ for (const backend of BACKENDS) {
         const table = JSON.parse(await page.evaluate(() => window.biped.compare()));
         assert.ok(table && table.rows.length >= 8, JSON.stringify(table));
         assert.deepEqual(b.compare, table);
+        assert.ok(Math.abs(table.window_s - 6) < 1e-9, `both runs over 0 … 6 s, not ${table.window_s}`);
+        const { window_s: _w, ...cliTable } = table;
         assert.equal(table.a_trace_hash, poked.trace_hash, 'A is the poked run');
         assert.equal(table.b_trace_hash, b.trace_hash);
         fs.writeFileSync(path.join(ARTIFACTS, `${backend}-compare.png`), await page.screenshot());
@@ -253,7 +271,7 @@ for (const backend of BACKENDS) {
         const cli = cliRun(link);
         assert.equal(cli.b.trace_hash, b.trace_hash);
         assert.equal(cli.a.trace_hash, poked.trace_hash);
-        assert.deepEqual(cli.compare, table);
+        assert.deepEqual(cli.compare, cliTable);
         assert.deepEqual(errors, []);
         await context.close();
         // ... and so does a fresh tab.

@@ -1,4 +1,5 @@
-// Browser tests of the Robustness view (src/app/robustness.rs, web/map-workers.js) on both
+// Browser tests of the Robustness view (src/app/jobs/map.rs, src/app/ui/views/robustness.rs,
+// web/job-workers.js) on both
 // backends: the map fills in from Web Workers while the walker keeps walking, a real mouse click
 // on a cell opens its run with the trace hash `biped run` gives, map_state() describes every
 // cell, "Download results" equals `biped sweep`'s results.jsonl, the share link reproduces the
@@ -13,7 +14,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { ARTIFACTS, BIPED_BIN, cliRun, firstDifference, launch, sleep, startServer } from './common.mjs';
+import { ARTIFACTS, BIPED_BIN, appUrl, cliRun, firstDifference, launch, sleep, startServer, assertLaunchedBackend } from './common.mjs';
 
 const T_TEST = 300_000;
 const T_READY = 120_000;
@@ -41,7 +42,12 @@ before(async () => {
 });
 after(() => server?.stop());
 
-async function openPage(browser, hash = '', { route, init } = {}) {
+/**
+ * @param {import('playwright-core').Browser} browser
+ * @param {string} [hash]
+ * @param {{route?: (c: import('playwright-core').BrowserContext) => Promise<unknown>, init?: any}} [opts]
+ */
+async function openPage(browser, hash = '', { route = undefined, init = undefined } = {}) {
   const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
   if (route) await route(context);
   if (init) await context.addInitScript(init);
@@ -51,7 +57,7 @@ async function openPage(browser, hash = '', { route, init } = {}) {
     if (m.type() === 'error') errors.push(`console.error: ${m.text()}`);
   });
   page.on('pageerror', (e) => errors.push(`uncaught: ${e.message}`));
-  await page.goto(server.url + (hash ? `#${hash}` : ''), { waitUntil: 'load' });
+  await page.goto(appUrl(browser, server.url, hash), { waitUntil: 'load' });
   return { page, context, errors };
 }
 
@@ -78,6 +84,7 @@ async function until(page, fn, arg, what, timeout = T_MAP) {
 async function waitReady(page) {
   await until(page, () => window.biped.ready() || window.biped.failure() !== null, null, 'the first frame', T_READY);
   assert.equal(await page.evaluate(() => window.biped.failure()), null);
+  await assertLaunchedBackend(page);
 }
 
 const mapDone = (page) =>
@@ -214,7 +221,7 @@ for (const backend of BACKENDS) {
         const failing = await openPage(browser, '', {
           init: () => Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: () => 2 }),
           route: (ctx) =>
-            ctx.route(/map-worker\.js\?w=1$/, (r) => r.fulfill({ status: 200, contentType: 'text/javascript', body: 'this is not javascript (' })),
+            ctx.route(/job-worker\.js\?w=1$/, (r) => r.fulfill({ status: 200, contentType: 'text/javascript', body: 'this is not javascript (' })),
         });
         const { page } = failing;
         await waitReady(page);

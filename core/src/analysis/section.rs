@@ -451,7 +451,7 @@ pub fn crossings_many(
 /// Why a walker fell, if it did.
 fn fall_reason(w: &Walker) -> Option<String> {
     match &w.status {
-        crate::walk::Status::Fallen { reason, .. } => Some(reason.clone()),
+        crate::walk::Status::Fallen { reason, .. } => Some(reason.to_string()),
         crate::walk::Status::Walking => None,
     }
 }
