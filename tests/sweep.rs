@@ -87,7 +87,10 @@ fn sweep_writes_rows_cells_and_map_and_shards_merge_to_the_same_bytes() {
         serde_json::from_value(info["definition"].clone()).unwrap();
     let def_sweep = biped_core::sweep::Sweep::new(&def).unwrap();
     let scalar: String = (0..def_sweep.runs())
-        .map(|r| serde_json::to_string(&def_sweep.run(r)).unwrap() + "\n")
+        .map(|r| {
+            let body = serde_json::to_string(&def_sweep.run(r)).unwrap();
+            biped_core::sweep::with_checksum(&body) + "\n"
+        })
         .collect();
     assert_eq!(
         text, scalar,

@@ -384,6 +384,18 @@ mod tests {
                 .map(|c| tune::evaluate(&problem, c))
                 .collect();
             assert_eq!(evals, direct, "generation {gen}");
+            // The same runs batched, and the candidates evaluated in one batch.
+            let all: Vec<usize> = (0..r.runs()).collect();
+            let batched: Vec<ScenarioResult> = r
+                .run_many(&all)
+                .into_iter()
+                .map(|row| match row.unwrap() {
+                    JobRow::Tune(s) => *s,
+                    other => panic!("not a tune row: {other:?}"),
+                })
+                .collect();
+            assert_eq!(batched, rows, "generation {gen}");
+            assert_eq!(tune::evaluate_many(&problem, &candidates), direct);
             search.tell(&evals).unwrap();
             gen += 1;
         }
@@ -401,5 +413,45 @@ mod tests {
         assert_eq!(r.runs(), 2);
         let s = Sweep::new(&def).unwrap();
         assert_eq!(r.run(1).unwrap(), JobRow::Map(Box::new(s.run(1))));
+    }
+
+    /// A share of a job's runs taken together gives each run's own row, in the order asked,
+    /// an index out of range its error in its place.
+    #[test]
+    fn runs_taken_together_are_the_runs_alone() {
+        let def = SweepDef::from_map_text("amp=0,0.02,0.04;kv=1,3;duration=2").unwrap();
+        let map = Runner::new(&JobSpec::Map {
+            sweep: SweepDef {
+                preset: Some("v=1&preset=paper".into()),
+                ..def
+            },
+        })
+        .unwrap();
+        let push = Runner::new(&JobSpec::Push {
+            link: "v=1&preset=flat".into(),
+            options: PushOptions {
+                phases: 2,
+                settle_steps: 3,
+                walk_after_s: 1.5,
+                settled_window_s: 1.0,
+                resolution_ns: 8.0,
+                ..PushOptions::default()
+            },
+        })
+        .unwrap();
+        for r in [&map, &push] {
+            let mut indices: Vec<usize> = (0..r.runs()).rev().collect();
+            indices.insert(1, r.runs() + 3);
+            let together = r.run_many(&indices);
+            assert_eq!(together.len(), indices.len());
+            for (&i, row) in indices.iter().zip(&together) {
+                match (r.run(i), row) {
+                    (Ok(a), Ok(b)) => assert_eq!(&a, b, "{:?} run {i}", r.kind()),
+                    (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                    (a, b) => panic!("{:?} run {i}: alone {a:?}, together {b:?}", r.kind()),
+                }
+            }
+            assert!(together[1].is_err());
+        }
     }
 }

@@ -175,3 +175,33 @@ fn push_searches_in_one_batch_are_the_searches_alone() {
     }
     assert!(push::search_many(&prep, &[(0, Direction::Forward), (5, Direction::Forward)]).is_err());
 }
+
+/// The walker's map with its points evaluated together ([`Section::map_many`]), as the
+/// analysis uses it.
+struct Batched<'a>(&'a Section);
+
+impl maps::Map for Batched<'_> {
+    fn eval(&mut self, z: &[f64]) -> Result<Vec<f64>, biped_core::error::Error> {
+        self.0.map(z)
+    }
+    fn eval_many(&mut self, zs: &[Vec<f64>]) -> Vec<Result<Vec<f64>, biped_core::error::Error>> {
+        self.0.map_many(zs)
+    }
+}
+
+/// The checked Jacobian (every level's points in one batch) is, bit for bit, the one whose
+/// points are walked one at a time (a closure is a map of single evaluations).
+#[test]
+fn the_checked_jacobian_from_a_batch_is_the_one_walked_point_by_point() {
+    let setup = builtin("flat").unwrap().setup();
+    let mut w = Walker::new(&setup).unwrap();
+    let (c, _) = crossings(&mut w, 8, 20.0);
+    let sec = Section::new(&setup, 0.0).unwrap();
+    let z = c[7].z;
+    let eps = [1e-3, 1e-4];
+    let batched = maps::checked_jacobian(&mut Batched(&sec), &z, &SCALES, &eps, 1e-3).unwrap();
+    let mut single = |p: &[f64]| sec.map(p);
+    let alone = maps::checked_jacobian(&mut single, &z, &SCALES, &eps, 1e-3).unwrap();
+    assert_eq!(format!("{batched:?}"), format!("{alone:?}"));
+    assert!(batched.jacobian.iter().all(|v| v.is_finite()));
+}

@@ -173,6 +173,75 @@ mod tests {
         }
     }
 
+    /// Work that holds several items at once (a batch of four lanes, refilled as each ends)
+    /// and gives them back out of order still delivers them in order, past the window
+    /// (`AHEAD_PER_THREAD` per thread) without waiting on an item it holds itself.
+    #[test]
+    fn streamed_work_comes_in_item_order_past_the_window() {
+        let items: Vec<usize> = (0..700).map(|i| i * 3).collect();
+        for threads in [1, 3] {
+            let mut got = Vec::new();
+            run_ordered_stream(
+                &items,
+                threads,
+                |next, put| {
+                    let mut lanes: Vec<(usize, usize)> = Vec::new();
+                    loop {
+                        while lanes.len() < 4 {
+                            match next() {
+                                Some(job) => lanes.push(job),
+                                None => break,
+                            }
+                        }
+                        // The newest lane ends first: the oldest is held longest.
+                        let Some((pos, item)) = lanes.pop() else {
+                            return;
+                        };
+                        put(pos, item + 1);
+                    }
+                },
+                |i, r| {
+                    got.push((i, r));
+                    Ok(())
+                },
+            )
+            .unwrap();
+            assert_eq!(got, items.iter().map(|&i| (i, i + 1)).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn a_panic_or_a_result_never_given_back_is_an_internal_error() {
+        let items: Vec<usize> = (0..50).collect();
+        let e = run_ordered_stream(
+            &items,
+            2,
+            |next, put| {
+                while let Some((pos, item)) = next() {
+                    assert!(item != 17, "a bug in item 17");
+                    put(pos, item);
+                }
+            },
+            |_, _: usize| Ok(()),
+        )
+        .unwrap_err();
+        assert!(matches!(e, CliError::Internal { .. }), "{e}");
+        let e = run_ordered_stream(
+            &items,
+            1,
+            |next, put| {
+                while let Some((pos, item)) = next() {
+                    if item != 9 {
+                        put(pos, item);
+                    }
+                }
+            },
+            |_, _: usize| Ok(()),
+        )
+        .unwrap_err();
+        assert!(matches!(e, CliError::Internal { item: 9 }), "{e}");
+    }
+
     #[test]
     fn the_sinks_error_stops_the_work() {
         let items: Vec<usize> = (0..10_000).collect();
