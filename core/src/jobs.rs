@@ -112,22 +112,14 @@ pub struct TuneTask {
 /// then (when it asks for them) its held-out ones. Whoever assembles the rows back into
 /// evaluations ([`tune_evaluations`]) reads them in this order.
 pub fn tune_tasks(problem: &Problem, candidates: &[Candidate]) -> Vec<TuneTask> {
-    let o = &problem.objective;
-    let mut out = Vec::new();
-    for (c, cand) in candidates.iter().enumerate() {
-        let mut split = |split: Split| {
-            out.extend((0..o.cases(split).len()).map(|scenario| TuneTask {
-                candidate: c,
-                split,
-                scenario,
-            }))
-        };
-        split(Split::Train);
-        if cand.heldout {
-            split(Split::Heldout);
-        }
-    }
-    out
+    tune::scenario_tasks(problem, candidates)
+        .into_iter()
+        .map(|(candidate, split, scenario)| TuneTask {
+            candidate,
+            split,
+            scenario,
+        })
+        .collect()
 }
 
 /// The generation's evaluations from its rows, in [`tune_tasks`] order: each candidate's
@@ -137,23 +129,8 @@ pub fn tune_evaluations(
     candidates: &[Candidate],
     rows: &[ScenarioResult],
 ) -> Vec<tune::Evaluation> {
-    let tasks = tune_tasks(problem, candidates);
-    candidates
-        .iter()
-        .enumerate()
-        .map(|(c, cand)| {
-            let of = |split: Split| -> Vec<ScenarioResult> {
-                tasks
-                    .iter()
-                    .zip(rows)
-                    .filter(|(t, _)| t.candidate == c && t.split == split)
-                    .map(|(_, r)| r.clone())
-                    .collect()
-            };
-            let heldout = cand.heldout.then(|| of(Split::Heldout));
-            tune::combine(problem, cand, of(Split::Train), heldout)
-        })
-        .collect()
+    let tasks = tune::scenario_tasks(problem, candidates);
+    tune::combine_tasks(problem, candidates, &tasks, rows.to_vec())
 }
 
 /// One run's result.
@@ -352,7 +329,7 @@ mod tests {
     #[test]
     fn a_generation_in_scenario_runs_evaluates_as_the_cli_does() {
         let spec = Spec::parse(
-            "free=kv:0.3:2;objective=map=vdes=0.5,0.9;duration=2;budget=3;popsize=2;seed=3",
+            "free=kv:0.3:2;duration=2;budget=3;popsize=2;seed=3;objective=map=vdes=0.5,0.9",
             "paper",
         )
         .unwrap();

@@ -15,12 +15,12 @@
 
 use super::CliError;
 use crate::figures::{register_font, FONT};
+use biped_core::jobs::{tune_evaluations, tune_tasks};
 use biped_core::preset::{map_part, tune_part};
 use biped_core::sweep::SweepDef;
 use biped_core::tune::{
-    combine_tasks, evaluate, evaluate_scenarios, scenario_tasks, Candidate, CandidateKind,
-    Evaluation, FreeDef, GenerationStat, Problem, ScenarioResult, Search, Spec, Split, TuneResult,
-    MAP_PREFIX,
+    evaluate, evaluate_scenarios, Candidate, CandidateKind, Evaluation, FreeDef, GenerationStat,
+    Problem, ScenarioResult, Search, Spec, Split, TuneResult, MAP_PREFIX,
 };
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -221,17 +221,20 @@ fn new_search(spec: &Spec) -> Result<Search, CliError> {
     Search::new(spec).map_err(|e| CliError::input("", e))
 }
 
-/// Evaluates a batch of candidates on the pool: every scenario of every candidate is one task,
-/// so a lone candidate (the start, the final check) uses every thread too; each thread walks
-/// its tasks in batches of the core (`biped_core::batch`). The result is in index order
-/// whatever ran where.
+/// Evaluates a batch of candidates on the pool: every scenario of every candidate is one task
+/// (the core's [`tune_tasks`], as the page's workers get them), so a lone candidate (the start,
+/// the final check) uses every thread too; each thread walks a share of the tasks together in
+/// the core's batches (`biped_core::batch`). The result is in index order whatever ran where.
 fn evaluate_batch(
     pool: &rayon::ThreadPool,
     problem: &Problem,
     cs: &[Candidate],
     progress: Option<&indicatif::ProgressBar>,
 ) -> Vec<Evaluation> {
-    let tasks = scenario_tasks(problem, cs);
+    let tasks: Vec<(usize, Split, usize)> = tune_tasks(problem, cs)
+        .iter()
+        .map(|t| (t.candidate, t.split, t.scenario))
+        .collect();
     let results: Vec<ScenarioResult> = pool.install(|| {
         tasks
             .par_chunks(chunk_for(tasks.len(), pool.current_num_threads()))
@@ -244,7 +247,7 @@ fn evaluate_batch(
             })
             .collect()
     });
-    combine_tasks(problem, cs, &tasks, results)
+    tune_evaluations(problem, cs, &results)
 }
 
 /// Tasks per batch for `n` tasks on `threads` threads: enough for the core's batch lanes,
@@ -471,8 +474,8 @@ fn convergence(
 }
 
 fn read_state(path: &Path) -> Result<Search, CliError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| CliError::io("read the state", path, e))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::flag("--state", format!("cannot read {}: {e}", path.display())))?;
     serde_json::from_str(&text).map_err(|e| {
         CliError::flag(
             "--state",
