@@ -287,7 +287,7 @@ impl Objective {
     pub fn scenario(&self, candidate: &Preset, split: Split, i: usize) -> ScenarioResult {
         match self.scenario_preset(candidate, split, i) {
             Ok((case, p)) => self.grade(case, &p, super::walk_scenario(&p, self.duration)),
-            Err(invalid) => invalid,
+            Err(invalid) => *invalid,
         }
     }
 
@@ -303,7 +303,7 @@ impl Objective {
                     walks.push((p, self.duration));
                     walked.push((k, case));
                 }
-                Err(invalid) => out[k] = Some(invalid),
+                Err(invalid) => out[k] = Some(*invalid),
             }
         }
         let results = batch::walk_many(&walks, |_, _| {});
@@ -322,16 +322,16 @@ impl Objective {
         candidate: &Preset,
         split: Split,
         i: usize,
-    ) -> Result<(&Case, Preset), ScenarioResult> {
+    ) -> Result<(&Case, Preset), Box<ScenarioResult>> {
         let Some(case) = self.cases(split).get(i) else {
-            return Err(ScenarioResult::invalid(
+            return Err(Box::new(ScenarioResult::invalid(
                 "?",
                 format!("no scenario {i} in this split"),
-            ));
+            )));
         };
         case.preset(candidate)
             .map(|p| (case, p))
-            .map_err(|e| ScenarioResult::invalid(&case.name, e.to_string()))
+            .map_err(|e| Box::new(ScenarioResult::invalid(&case.name, e.to_string())))
     }
 
     /// The grade of `case`'s walk of `p` (its summary, or why it could not be walked).
