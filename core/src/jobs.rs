@@ -112,22 +112,14 @@ pub struct TuneTask {
 /// then (when it asks for them) its held-out ones. Whoever assembles the rows back into
 /// evaluations ([`tune_evaluations`]) reads them in this order.
 pub fn tune_tasks(problem: &Problem, candidates: &[Candidate]) -> Vec<TuneTask> {
-    let o = &problem.objective;
-    let mut out = Vec::new();
-    for (c, cand) in candidates.iter().enumerate() {
-        let mut split = |split: Split| {
-            out.extend((0..o.cases(split).len()).map(|scenario| TuneTask {
-                candidate: c,
-                split,
-                scenario,
-            }))
-        };
-        split(Split::Train);
-        if cand.heldout {
-            split(Split::Heldout);
-        }
-    }
-    out
+    tune::scenario_tasks(problem, candidates)
+        .into_iter()
+        .map(|(candidate, split, scenario)| TuneTask {
+            candidate,
+            split,
+            scenario,
+        })
+        .collect()
 }
 
 /// The generation's evaluations from its rows, in [`tune_tasks`] order: each candidate's
@@ -137,23 +129,8 @@ pub fn tune_evaluations(
     candidates: &[Candidate],
     rows: &[ScenarioResult],
 ) -> Vec<tune::Evaluation> {
-    let tasks = tune_tasks(problem, candidates);
-    candidates
-        .iter()
-        .enumerate()
-        .map(|(c, cand)| {
-            let of = |split: Split| -> Vec<ScenarioResult> {
-                tasks
-                    .iter()
-                    .zip(rows)
-                    .filter(|(t, _)| t.candidate == c && t.split == split)
-                    .map(|(_, r)| r.clone())
-                    .collect()
-            };
-            let heldout = cand.heldout.then(|| of(Split::Heldout));
-            tune::combine(problem, cand, of(Split::Train), heldout)
-        })
-        .collect()
+    let tasks = tune::scenario_tasks(problem, candidates);
+    tune::combine_tasks(problem, candidates, &tasks, rows.to_vec())
 }
 
 /// One run's result.
@@ -246,14 +223,7 @@ impl Runner {
             Runner::Fixed(p) => {
                 JobRow::Fixed(stability::fixed_point(p, &StabilityOptions::default())?)
             }
-            Runner::Push(p) => {
-                let dir = if index % 2 == 0 {
-                    Direction::Forward
-                } else {
-                    Direction::Backward
-                };
-                JobRow::Push(push::search(p, index / 2, dir)?)
-            }
+            Runner::Push(p) => JobRow::Push(push::search(p, index / 2, push_direction(index))?),
             Runner::Tune(t) => {
                 let task = t.tasks[index];
                 JobRow::Tune(Box::new(tune::evaluate_scenario(
@@ -265,6 +235,68 @@ impl Runner {
             }
             Runner::Map(s) => JobRow::Map(Box::new(s.run(index))),
         })
+    }
+
+    /// [`Runner::run`] of each index, in their order, the walks taken together in batches
+    /// ([`crate::batch`]: a map's runs, a push test's searches, a tune's scenarios): the same
+    /// rows, bit for bit. A thread (or Web Worker) hands it a share of the indices at a time.
+    pub fn run_many(&self, indices: &[usize]) -> Vec<Result<JobRow, Error>> {
+        let mut out: Vec<Option<Result<JobRow, Error>>> = indices.iter().map(|_| None).collect();
+        let mut ids = Vec::with_capacity(indices.len());
+        for (k, &index) in indices.iter().enumerate() {
+            if index >= self.runs() {
+                out[k] = Some(self.run(index));
+            } else {
+                ids.push(k);
+            }
+        }
+        let valid: Vec<usize> = ids.iter().map(|&k| indices[k]).collect();
+        let rows: Vec<Result<JobRow, Error>> = match self {
+            Runner::Fixed(_) => valid.iter().map(|&i| self.run(i)).collect(),
+            Runner::Push(p) => {
+                let jobs: Vec<(usize, Direction)> =
+                    valid.iter().map(|&i| (i / 2, push_direction(i))).collect();
+                match push::search_many(p, &jobs) {
+                    Ok(searches) => searches.into_iter().map(|s| Ok(JobRow::Push(s))).collect(),
+                    // The searches of one batch fail together (a preparation's error): each
+                    // run on its own says which.
+                    Err(_) => valid.iter().map(|&i| self.run(i)).collect(),
+                }
+            }
+            Runner::Tune(t) => {
+                let tasks: Vec<(usize, Split, usize)> = valid
+                    .iter()
+                    .map(|&i| {
+                        let task = t.tasks[i];
+                        (task.candidate, task.split, task.scenario)
+                    })
+                    .collect();
+                tune::evaluate_scenarios(&t.problem, &t.candidates, &tasks)
+                    .into_iter()
+                    .map(|r| Ok(JobRow::Tune(Box::new(r))))
+                    .collect()
+            }
+            Runner::Map(s) => s
+                .run_many(&valid)
+                .into_iter()
+                .map(|r| Ok(JobRow::Map(Box::new(r))))
+                .collect(),
+        };
+        for (k, row) in ids.into_iter().zip(rows) {
+            out[k] = Some(row);
+        }
+        out.into_iter()
+            .map(|r| r.expect("every index has its row"))
+            .collect()
+    }
+}
+
+/// The direction of a push test's run `index` (`2·phase + (0 forward, 1 backward)`).
+fn push_direction(index: usize) -> Direction {
+    if index % 2 == 0 {
+        Direction::Forward
+    } else {
+        Direction::Backward
     }
 }
 
@@ -329,6 +361,18 @@ mod tests {
                 .map(|c| tune::evaluate(&problem, c))
                 .collect();
             assert_eq!(evals, direct, "generation {gen}");
+            // The same runs batched, and the candidates evaluated in one batch.
+            let all: Vec<usize> = (0..r.runs()).collect();
+            let batched: Vec<ScenarioResult> = r
+                .run_many(&all)
+                .into_iter()
+                .map(|row| match row.unwrap() {
+                    JobRow::Tune(s) => *s,
+                    other => panic!("not a tune row: {other:?}"),
+                })
+                .collect();
+            assert_eq!(batched, rows, "generation {gen}");
+            assert_eq!(tune::evaluate_many(&problem, &candidates), direct);
             search.tell(&evals).unwrap();
             gen += 1;
         }
@@ -346,5 +390,45 @@ mod tests {
         assert_eq!(r.runs(), 2);
         let s = Sweep::new(&def).unwrap();
         assert_eq!(r.run(1).unwrap(), JobRow::Map(Box::new(s.run(1))));
+    }
+
+    /// A share of a job's runs taken together gives each run's own row, in the order asked,
+    /// an index out of range its error in its place.
+    #[test]
+    fn runs_taken_together_are_the_runs_alone() {
+        let def = SweepDef::from_map_text("amp=0,0.02,0.04;kv=1,3;duration=2").unwrap();
+        let map = Runner::new(&JobSpec::Map {
+            sweep: SweepDef {
+                preset: Some("v=1&preset=paper".into()),
+                ..def
+            },
+        })
+        .unwrap();
+        let push = Runner::new(&JobSpec::Push {
+            link: "v=1&preset=flat".into(),
+            options: PushOptions {
+                phases: 2,
+                settle_steps: 3,
+                walk_after_s: 1.5,
+                settled_window_s: 1.0,
+                resolution_ns: 8.0,
+                ..PushOptions::default()
+            },
+        })
+        .unwrap();
+        for r in [&map, &push] {
+            let mut indices: Vec<usize> = (0..r.runs()).rev().collect();
+            indices.insert(1, r.runs() + 3);
+            let together = r.run_many(&indices);
+            assert_eq!(together.len(), indices.len());
+            for (&i, row) in indices.iter().zip(&together) {
+                match (r.run(i), row) {
+                    (Ok(a), Ok(b)) => assert_eq!(&a, b, "{:?} run {i}", r.kind()),
+                    (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                    (a, b) => panic!("{:?} run {i}: alone {a:?}, together {b:?}", r.kind()),
+                }
+            }
+            assert!(together[1].is_err());
+        }
     }
 }

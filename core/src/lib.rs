@@ -6,13 +6,14 @@
 //! No I/O, no UI, no threads, no platform-dependent floating point: every transcendental
 //! function comes from `libm`, so the same inputs give the same bits natively and in
 //! WebAssembly. The modules import one way, lowest first (ARCHITECTURE.md):
-//! `error` → `model` → `dynamics`, `mjcf` → `terrain` → `contact` → `sim` → `control` → `sample` →
-//! `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `compare`, `scenarios`,
-//! `sweep`, `timeline` → `analysis` → `tune` → `jobs`.
+//! `error`, `lanes` → `model` → `dynamics`, `mjcf` → `terrain` → `contact` → `sim` → `control` →
+//! `sample` → `metrics`, `trace` → `walk` → `events` → `preset` → `run` → `batch` → `compare`,
+//! `scenarios`, `sweep`, `timeline` → `analysis` → `tune` → `jobs`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod batch;
 pub mod compare;
 pub mod contact;
 pub mod control;
@@ -20,6 +21,7 @@ pub mod dynamics;
 pub mod error;
 pub mod events;
 pub mod jobs;
+pub mod lanes;
 pub mod metrics;
 pub mod mjcf;
 pub mod model;

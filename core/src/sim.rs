@@ -12,10 +12,11 @@
 //! good value and [`Sim::step`] returns the reason.
 
 use crate::contact::{self, ContactEval, ContactParams, FootContact};
-use crate::dynamics::{forward_dynamics_at, forward_dynamics_pushed_at, RoleTorques};
+use crate::dynamics::{solve, ModelLanes, RoleTorques};
 use crate::error::Error;
+use crate::lanes::{Lanes, Real};
 use crate::model::{absolute_rates, Model, Pose, Side, NQ};
-use crate::terrain::Terrain;
+use crate::terrain::{Heights, Terrain};
 use serde::{Deserialize, Serialize};
 
 /// Fixed-step integration scheme.
@@ -243,6 +244,8 @@ pub struct Sim {
     /// External force on the torso COM (world frame, N), held like the torques; None when
     /// nothing pushes, so the dynamics runs exactly the unpushed solver.
     external: Option<[f64; 2]>,
+    /// The plateau heights the feet press on (a cache: the same numbers as the terrain's).
+    pub(crate) heights: Heights,
 }
 
 struct Deriv {
@@ -274,7 +277,14 @@ impl Sim {
                 message: "must be finite".into(),
             });
         }
-        let data = derive(&model, &terrain, &contact, &state);
+        let data = Data {
+            pose: Pose::new(&state.q),
+            contact_st: ContactEval::default(),
+            contact_sw: ContactEval::default(),
+            foot_sw: [0.0; 2],
+            foot_sw_vel: [0.0; 2],
+            qdd: [0.0; NQ],
+        };
         let mut sim = Self {
             model,
             terrain,
@@ -284,7 +294,9 @@ impl Sim {
             data,
             torques: JointTorques::default(),
             external: None,
+            heights: Heights::default(),
         };
+        sim.derive();
         sim.adopt_faces();
         Ok(sim)
     }
@@ -317,27 +329,38 @@ impl Sim {
 
     /// Advances one step of `params.dt`.
     pub fn step(&mut self) -> Result<StepEvent, Divergence> {
-        // Only the state is kept for a refused step; its derived data is recomputed then.
-        let saved = self.state;
+        // Only the integrated variables are kept for a refused step; its derived data is
+        // recomputed then.
+        let saved = Integrated::of(&self.state);
         let tau = self.torques.to_roles(self.state.support);
         let dt = self.params.dt;
-        let s = self.state;
         match self.params.integrator {
             Integrator::SemiImplicitEuler => {
-                let d = self.derivatives_cached(&tau);
-                self.data.qdd = d.qdd;
+                // Stage 1 from the contacts cached by the last step's stage 3.
+                let d = &self.data;
+                let f_ext = self.external.map(|f| (f, true));
+                let (f_st, f_sw) = (d.contact_st.force, d.contact_sw.force);
                 let st = &mut self.state;
-                for i in 0..NQ {
-                    st.qd[i] = s.qd[i] + dt * d.qdd[i];
-                    st.q[i] = s.q[i] + dt * st.qd[i];
-                }
-                st.contact_st.u = s.contact_st.u + dt * d.u_st;
-                st.contact_sw.u = s.contact_sw.u + dt * d.u_sw;
+                let qdd = solve(
+                    &self.model,
+                    &d.pose.sin,
+                    &d.pose.cos,
+                    &st.qd,
+                    &tau,
+                    f_st,
+                    f_sw,
+                    f_ext,
+                );
+                let u_dot = [d.contact_st.u_dot, d.contact_sw.u_dot];
+                let mut u = [st.contact_st.u, st.contact_sw.u];
+                integrate(dt, &qdd, &u_dot, &mut st.q, &mut st.qd, &mut u);
+                [st.contact_st.u, st.contact_sw.u] = u;
+                self.finish_step(&saved, qdd)
             }
             Integrator::Rk4 => {
+                let s = &self.state.clone();
                 let k1 = self.derivatives_cached(&tau);
-                self.data.qdd = k1.qdd;
-                let y0 = Y::of(&s);
+                let y0 = Y::of(s);
                 let y1 = y0.advance(&y0, &k1, 0.5 * dt);
                 let k2 = self.derivatives(&y1, &tau);
                 let y2 = y0.advance(&y1, &k2, 0.5 * dt);
@@ -355,16 +378,27 @@ impl Sim {
                     s.contact_st.u + w * (k1.u_st + 2.0 * k2.u_st + 2.0 * k3.u_st + k4.u_st);
                 st.contact_sw.u =
                     s.contact_sw.u + w * (k1.u_sw + 2.0 * k2.u_sw + 2.0 * k3.u_sw + k4.u_sw);
+                self.finish_step(&saved, k1.qdd)
             }
         }
-        self.state.time = s.time + dt;
+    }
+
+    /// Stage 3 after the integration has written the new state: the time, then the new state's
+    /// data and events, or the refusal of a step that diverged (the state goes back to `saved`).
+    #[inline]
+    fn finish_step(&mut self, saved: &Integrated, qdd: [f64; NQ]) -> Result<StepEvent, Divergence> {
+        let time = saved.time + self.params.dt;
+        self.state.time = time;
         match self.post_step() {
-            Ok(ev) => Ok(ev),
+            Ok(ev) => {
+                self.data.qdd = qdd;
+                Ok(ev)
+            }
             Err(reason) => {
-                self.state = saved;
-                self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
+                saved.restore(&mut self.state);
+                self.derive();
                 Err(Divergence {
-                    time: s.time + dt,
+                    time,
                     reason: reason.to_string(),
                 })
             }
@@ -413,8 +447,8 @@ impl Sim {
         }
     }
 
-    /// Eq. (1) for `q̈`, with the external force when there is one (branching rather than adding
-    /// a zero force keeps every bit of an unpushed run).
+    /// Eq. (1) for `q̈`, with the external force when there is one (without one the solver
+    /// skips the term, which keeps every bit of an unpushed run).
     #[inline]
     fn dynamics(
         &self,
@@ -424,17 +458,55 @@ impl Sim {
         f_st: [f64; 2],
         f_sw: [f64; 2],
     ) -> [f64; NQ] {
-        match self.external {
-            None => forward_dynamics_at(&self.model, pose, qd, tau, f_st, f_sw),
-            Some(f) => forward_dynamics_pushed_at(&self.model, pose, qd, tau, f_st, f_sw, f),
-        }
+        let f_ext = self.external.map(|f| (f, true));
+        solve(
+            &self.model,
+            &pose.sin,
+            &pose.cos,
+            qd,
+            tau,
+            f_st,
+            f_sw,
+            f_ext,
+        )
+    }
+
+    /// Recomputes the derived data of the current state in place (pose, both contacts, the
+    /// swing foot), keeping the last step's accelerations.
+    fn derive(&mut self) {
+        let s = &self.state;
+        let d = &mut self.data;
+        d.pose = Pose::new(&s.q);
+        let base_vel = [s.qd[0], s.qd[1]];
+        d.foot_sw = d.pose.point(&self.model.foot_sw);
+        d.foot_sw_vel =
+            d.pose
+                .point_velocity(&self.model.foot_sw, base_vel, &absolute_rates(&s.qd));
+        // Written in place (each evaluation is a few hundred bytes).
+        let h = &mut self.heights;
+        d.contact_st = contact::evaluate_cached(
+            &self.contact,
+            &self.terrain,
+            h,
+            d.pose.base,
+            base_vel,
+            &s.contact_st,
+        );
+        d.contact_sw = contact::evaluate_cached(
+            &self.contact,
+            &self.terrain,
+            h,
+            d.foot_sw,
+            d.foot_sw_vel,
+            &s.contact_sw,
+        );
     }
 
     /// Stage 3 of the pipeline (see the module docs).
     fn post_step(&mut self) -> Result<StepEvent, Breakdown> {
         check_finite(&self.state)?;
-        self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
-        self.adopt_faces();
+        self.derive();
+        // Refused before anything but the integrated variables has changed (see `Integrated`).
         for (foot, c) in [
             ("support", &self.data.contact_st),
             ("swing", &self.data.contact_sw),
@@ -446,6 +518,7 @@ impl Sim {
                 });
             }
         }
+        self.adopt_faces();
         if !self.data.contact_sw.in_contact {
             self.state.swing_airborne = true;
             return Ok(StepEvent::None);
@@ -505,9 +578,110 @@ impl Sim {
         ];
         std::mem::swap(&mut s.contact_st, &mut s.contact_sw);
         s.support = s.support.other();
-        self.data = derive(&self.model, &self.terrain, &self.contact, &self.state);
+        self.derive();
         self.state.swing_airborne = !self.data.contact_sw.in_contact;
     }
+}
+
+/// Advances the walkers of a batch by one step each, as [`Sim::step`] advances one: eq. (1) of
+/// the semi-implicit Euler walkers in lanes (one lane per walker, `body` holding lane `i`'s
+/// model), then for each its integration and stage 3. Lane `i`'s result is what `step` would
+/// have returned for `sims[i]`, bit for bit; `None` lanes are skipped (and so are their
+/// results). An RK4 walker takes its own scalar step.
+pub fn step_lanes<const N: usize>(
+    body: &ModelLanes<N>,
+    mut sims: [Option<&mut Sim>; N],
+) -> [Option<Result<StepEvent, Divergence>>; N] {
+    let mut out = [const { None }; N];
+    // A lone walker takes the scalar step itself: the lanes cost the same for one as for N.
+    let euler = |s: &Option<&mut Sim>| {
+        s.as_ref()
+            .is_some_and(|s| s.params.integrator == Integrator::SemiImplicitEuler)
+    };
+    let alone = sims.iter().filter(|s| euler(s)).count() <= 1;
+    for (slot, o) in sims.iter_mut().zip(out.iter_mut()) {
+        if let Some(sim) = slot {
+            if alone || sim.params.integrator != Integrator::SemiImplicitEuler {
+                *o = Some(sim.step());
+                *slot = None;
+            }
+        }
+    }
+    let Some(first) = sims.iter().position(Option::is_some) else {
+        return out;
+    };
+    let qdd = {
+        // Idle lanes compute a copy of a walker's step (well-conditioned numbers), then are
+        // dropped. Each lane vector is built from the walkers' own fields (no narrow stores
+        // read back as vectors).
+        let src: [&Sim; N] = std::array::from_fn(|i| match &sims[i] {
+            Some(s) => &**s,
+            None => sims[first].as_deref().expect("the first walker"),
+        });
+        let tau: [[f64; 4]; N] =
+            std::array::from_fn(|i| src[i].torques.to_roles(src[i].state.support));
+        let sn = std::array::from_fn(|k| lane(&src, |s| s.data.pose.sin[k]));
+        let cs = std::array::from_fn(|k| lane(&src, |s| s.data.pose.cos[k]));
+        let qd = std::array::from_fn(|k| lane(&src, |s| s.state.qd[k]));
+        let t = std::array::from_fn(|k| Lanes(std::array::from_fn(|i| tau[i][k])));
+        let f_st = std::array::from_fn(|k| lane(&src, |s| s.data.contact_st.force[k]));
+        let f_sw = std::array::from_fn(|k| lane(&src, |s| s.data.contact_sw.force[k]));
+        let pushed: [bool; N] = std::array::from_fn(|i| src[i].external.is_some());
+        let f_ext = pushed.contains(&true).then(|| {
+            let f = std::array::from_fn(|k| lane(&src, |s| s.external.map_or(0.0, |f| f[k])));
+            (f, pushed)
+        });
+        solve(body, &sn, &cs, &qd, &t, f_st, f_sw, f_ext)
+    };
+    for (i, (slot, o)) in sims.iter_mut().zip(out.iter_mut()).enumerate() {
+        let Some(sim) = slot else { continue };
+        let saved = Integrated::of(&sim.state);
+        let a = qdd.map(|v| v.0[i]);
+        let d = &sim.data;
+        let u_dot = [d.contact_st.u_dot, d.contact_sw.u_dot];
+        let st = &mut sim.state;
+        let mut u = [st.contact_st.u, st.contact_sw.u];
+        integrate(sim.params.dt, &a, &u_dot, &mut st.q, &mut st.qd, &mut u);
+        [st.contact_st.u, st.contact_sw.u] = u;
+        *o = Some(sim.finish_step(&saved, a));
+    }
+    out
+}
+
+/// What a step changes before its stage 3 can refuse it (the time, `q`, `q̇` and the ground
+/// deformations): what a refused step puts back. Faces, roles and the swing foot's flag change
+/// only once the step is accepted.
+#[derive(Clone, Copy)]
+struct Integrated {
+    time: f64,
+    q: [f64; NQ],
+    qd: [f64; NQ],
+    u: [f64; 2],
+}
+
+impl Integrated {
+    #[inline(always)]
+    fn of(s: &State) -> Self {
+        Self {
+            time: s.time,
+            q: s.q,
+            qd: s.qd,
+            u: [s.contact_st.u, s.contact_sw.u],
+        }
+    }
+
+    fn restore(&self, s: &mut State) {
+        s.time = self.time;
+        s.q = self.q;
+        s.qd = self.qd;
+        [s.contact_st.u, s.contact_sw.u] = self.u;
+    }
+}
+
+/// One number of each walker, as a lane vector.
+#[inline(always)]
+fn lane<const N: usize>(src: &[&Sim; N], f: impl Fn(&Sim) -> f64) -> Lanes<N> {
+    Lanes(std::array::from_fn(|i| f(src[i])))
 }
 
 /// Integrated variables, for the RK4 stages.
@@ -541,7 +715,39 @@ impl Y {
     }
 }
 
+/// Stage 2 of the semi-implicit Euler step, for one walker or the lanes of a batch: velocities
+/// first, then positions with the new velocities, `q̇ += dt q̈`, `q += dt q̇`, and the ground
+/// deformations `u += dt u̇`.
+#[inline(always)]
+pub fn integrate<R: Real>(
+    dt: R,
+    qdd: &[R; NQ],
+    u_dot: &[R; 2],
+    q: &mut [R; NQ],
+    qd: &mut [R; NQ],
+    u: &mut [R; 2],
+) {
+    for i in 0..NQ {
+        qd[i] = qd[i] + dt * qdd[i];
+        q[i] = q[i] + dt * qd[i];
+    }
+    for k in 0..2 {
+        u[k] = u[k] + dt * u_dot[k];
+    }
+}
+
 fn check_finite(s: &State) -> Result<(), Breakdown> {
+    // One pass without branches for the usual case (`abs() <= limit` is false for NaN too); the
+    // offender is looked for only when there is one.
+    let fine =
+        s.q.iter()
+            .fold(true, |ok, v| ok & (v.abs() <= MAX_POSITION))
+            & s.qd.iter().fold(true, |ok, v| ok & (v.abs() <= MAX_RATE))
+            & s.contact_st.u.is_finite()
+            & s.contact_sw.u.is_finite();
+    if fine {
+        return Ok(());
+    }
     const NAMES: [&str; NQ] = ["x_c", "y_c", "θst0", "θst1", "θst2", "θsw2", "θsw1"];
     for i in 0..NQ {
         let diverged = |rate, value| Breakdown::Diverged {
@@ -556,10 +762,7 @@ fn check_finite(s: &State) -> Result<(), Breakdown> {
             return Err(diverged(true, s.qd[i]));
         }
     }
-    if !s.contact_st.u.is_finite() || !s.contact_sw.u.is_finite() {
-        return Err(Breakdown::Deformation);
-    }
-    Ok(())
+    Err(Breakdown::Deformation)
 }
 
 fn contacts(
@@ -578,27 +781,6 @@ fn contacts(
     let c_st = contact::evaluate(params, terrain, pose.base, base_vel, st);
     let c_sw = contact::evaluate(params, terrain, p_sw, v_sw, sw);
     (c_st, c_sw, p_sw, v_sw)
-}
-
-fn derive(model: &Model, terrain: &Terrain, params: &ContactParams, s: &State) -> Data {
-    let pose = Pose::new(&s.q);
-    let (c_st, c_sw, p_sw, v_sw) = contacts(
-        model,
-        terrain,
-        params,
-        &pose,
-        &s.qd,
-        &s.contact_st,
-        &s.contact_sw,
-    );
-    Data {
-        pose,
-        contact_st: c_st,
-        contact_sw: c_sw,
-        foot_sw: p_sw,
-        foot_sw_vel: v_sw,
-        qdd: [0.0; NQ],
-    }
 }
 
 #[cfg(test)]

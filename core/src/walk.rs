@@ -12,7 +12,7 @@ use crate::error::Error;
 use crate::metrics::{Metrics, Summary};
 use crate::model::{BodyParams, Model, Side, NL, NQ, TABLE2_ANGLES};
 use crate::sample::Sample;
-use crate::sim::{actuator_torque, JointTorques, Sim, SimParams, State, StepEvent};
+use crate::sim::{actuator_torque, Divergence, JointTorques, Sim, SimParams, State, StepEvent};
 use crate::terrain::Terrain;
 use crate::trace::TraceHash;
 use serde::{Deserialize, Serialize};
@@ -417,11 +417,41 @@ impl Walker {
         self.period(act, |_, _| {})
     }
 
+    /// One control period in its three parts (the batch calls them per walker around its
+    /// lanes' physics steps).
     fn period(
         &mut self,
         act: Actuation,
         mut on_step: impl FnMut(&Sim, StepEvent),
     ) -> Option<Sample> {
+        let sample = self.begin_period(act)?;
+        for _ in 0..self.substeps {
+            let step = self.sim.step();
+            match self.after_step(step) {
+                Some(ev) => on_step(&self.sim, ev),
+                None => break,
+            }
+        }
+        self.end_period(sample);
+        Some(sample)
+    }
+
+    /// Physics steps per control period.
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+
+    /// The start of a control period (the part before its physics steps): the torques of `act`
+    /// from the sensors, the sample with its hash and metrics. `None` once fallen.
+    pub(crate) fn begin_period(&mut self, act: Actuation) -> Option<Sample> {
+        let sample = self.begin_period_unhashed(act)?;
+        self.hash.add_sample(&sample, &self.sim.state);
+        Some(sample)
+    }
+
+    /// [`Walker::begin_period`] but for the trace hash, which the caller adds (a batch hashes
+    /// its walkers' samples together: [`TraceHash::add_samples`]).
+    pub(crate) fn begin_period_unhashed(&mut self, act: Actuation) -> Option<Sample> {
         if self.fallen() {
             return None;
         }
@@ -436,24 +466,36 @@ impl Walker {
         self.sim
             .set_torques(JointTorques::from_roles(&tau, support));
         let sample = self.sample(&sensors);
-        self.hash.add_sample(&sample, &self.sim.state);
         self.metrics.on_sample(&sample, &self.sim);
-        for _ in 0..self.substeps {
-            match self.sim.step() {
-                Ok(ev) => {
-                    self.metrics
-                        .on_physics_step(&self.sim, ev == StepEvent::Touchdown);
-                    on_step(&self.sim, ev);
-                }
-                Err(div) => {
-                    self.status = Status::Fallen {
-                        time: div.time,
-                        reason: FallReason::Diverged { what: div.reason },
-                    };
-                    break;
-                }
+        Some(sample)
+    }
+
+    /// The trace hash with the state it hashes (for the batch's [`TraceHash::add_samples`]).
+    pub(crate) fn hash_parts(&mut self) -> (&mut TraceHash, &State) {
+        (&mut self.hash, &self.sim.state)
+    }
+
+    /// One physics step of the period taken: its metrics, and the event for an observer; a
+    /// refused step is a fall (`None`: the period's remaining steps are not taken).
+    pub(crate) fn after_step(&mut self, step: Result<StepEvent, Divergence>) -> Option<StepEvent> {
+        match step {
+            Ok(ev) => {
+                self.metrics
+                    .on_physics_step(&self.sim, ev == StepEvent::Touchdown);
+                Some(ev)
+            }
+            Err(div) => {
+                self.status = Status::Fallen {
+                    time: div.time,
+                    reason: FallReason::Diverged { what: div.reason },
+                };
+                None
             }
         }
+    }
+
+    /// The end of a control period: the fall criteria on the state reached.
+    pub(crate) fn end_period(&mut self, sample: Sample) {
         if !self.fallen() {
             if let Some(reason) = self.fall_check() {
                 self.status = Status::Fallen {
@@ -463,7 +505,6 @@ impl Walker {
             }
         }
         self.last = Some(sample);
-        Some(sample)
     }
 
     /// Runs until `t_end` or a fall, handing each sample to `sink`.
@@ -502,18 +543,20 @@ impl Walker {
             hip_vel,
             torso: sensors.torso,
             torso_rate: sensors.torso_rate,
-            energy: self.sim.model.energy(&s.q, &s.qd).total,
+            // The cached pose is the state's (every step re-derives it).
+            energy: self.sim.model.energy_at(&d.pose, &s.qd).total,
             f_ext: self.sim.external_force(),
         }
     }
 
     /// The fall criteria, on the true state.
-    fn fall_check(&self) -> Option<FallReason> {
+    fn fall_check(&mut self) -> Option<FallReason> {
         let pose = &self.sim.data.pose;
         let m = &self.sim.model;
         let t = &self.sim.terrain;
+        let heights = &mut self.sim.heights;
         let hip = pose.point(&m.hip);
-        let clearance = hip[1] - t.height(hip[0]);
+        let clearance = hip[1] - t.height_cached(hip[0], heights);
         if clearance < self.setup.fall.min_hip_height {
             return Some(FallReason::HipLow {
                 clearance_m: clearance,
@@ -540,7 +583,7 @@ impl Walker {
             (BodyPoint::Torso, &m.torso_top),
         ] {
             let p = pose.point(c);
-            if p[1] < t.height(p[0]) {
+            if p[1] < t.height_cached(p[0], heights) {
                 return Some(FallReason::GroundContact { point, x_m: p[0] });
             }
         }

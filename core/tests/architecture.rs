@@ -8,7 +8,7 @@ use std::path::Path;
 
 /// The core's modules, lowest first; modules in one entry do not import each other.
 const LAYERS: &[&[&str]] = &[
-    &["error"],
+    &["error", "lanes"],
     &["model"],
     &["dynamics", "mjcf"],
     &["terrain"],
@@ -21,6 +21,7 @@ const LAYERS: &[&[&str]] = &[
     &["events"],
     &["preset"],
     &["run"],
+    &["batch"],
     &["compare", "scenarios", "sweep", "timeline"],
     &["analysis"],
     &["tune"],

@@ -6,6 +6,7 @@
 //! To see the current values after a deliberate change:
 //! `cargo test --release -p biped-core --test pinned -- --nocapture`.
 
+use biped_core::batch;
 use biped_core::preset::{parse_link, BUILTINS};
 use biped_core::run::Run;
 use biped_core::trace::{csv_header, csv_row};
@@ -157,4 +158,72 @@ fn other_links_keep_their_trajectories() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every pin again, walked together through the batch ([`batch::walk_many`], lanes refilled as
+/// walks end): each lane's trace hash and `trace.csv` are the single walk's pins, bit for bit.
+#[test]
+fn batched_walks_keep_the_pinned_trajectories() {
+    let pins: Vec<_> = PINS.iter().chain(LINK_PINS).collect();
+    let jobs: Vec<_> = pins
+        .iter()
+        .map(|(link, _, _)| (parse_link(link).preset, 20.0))
+        .collect();
+    let mut csv: Vec<String> = pins.iter().map(|_| csv_header()).collect();
+    let walks = batch::walk_many(&jobs, |i, s| csv_row(&mut csv[i], s));
+    let mut failures = Vec::new();
+    for (((link, h, c), w), text) in pins.iter().zip(walks).zip(&csv) {
+        let hash = format!("{:016x}", w.unwrap().trace_hash());
+        let digest = format!("{:016x}", fnv(text.as_bytes()));
+        if hash != *h || digest != *c {
+            failures.push(format!(
+                "{link}: batched {hash} / {digest}, pinned {h} / {c}"
+            ));
+        }
+    }
+    // A batch one lane wide (WebAssembly's width).
+    for ((link, h, _), hash) in pins.iter().zip(widths::<1>(&jobs)) {
+        if hash != *h {
+            failures.push(format!("{link}: one lane {hash}, pinned {h}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The trace hashes of `jobs` walked `N` at a time.
+fn widths<const N: usize>(jobs: &[(biped_core::preset::Preset, f64)]) -> Vec<String> {
+    struct Pins {
+        queue: Vec<(usize, Run, u64)>,
+        ends: Vec<u64>,
+        out: Vec<String>,
+    }
+    impl batch::Driver for Pins {
+        type Walk = Run;
+        fn next(&mut self) -> Option<(usize, Run)> {
+            let (i, r, end) = self.queue.pop()?;
+            self.ends[i] = end;
+            Some((i, r))
+        }
+        fn proceed(&mut self, id: usize, w: &biped_core::walk::Walker) -> bool {
+            w.samples() < self.ends[id]
+        }
+        fn done(&mut self, id: usize, r: Run) {
+            self.out[id] = format!("{:016x}", r.walker().trace_hash());
+        }
+    }
+    let mut d = Pins {
+        queue: jobs
+            .iter()
+            .enumerate()
+            .map(|(i, (p, t))| {
+                let r = Run::new(p).unwrap();
+                let end = r.end_sample(*t);
+                (i, r, end)
+            })
+            .collect(),
+        ends: vec![0; jobs.len()],
+        out: vec![String::new(); jobs.len()],
+    };
+    batch::drive::<_, N>(&mut d);
+    d.out
 }

@@ -43,11 +43,15 @@ pub fn run(a: ScoreArgs) -> Result<(), CliError> {
     let objective =
         Objective::new(&text, &preset, a.duration).map_err(|e| CliError::input("", e))?;
     let pool = super::thread_pool(a.jobs)?;
+    // The scenarios in batches of the core's lanes (biped_core::batch), the batches on the pool.
     let split = |s: Split| -> Vec<ScenarioResult> {
+        let jobs: Vec<_> = (0..objective.cases(s).len())
+            .map(|i| (&preset, s, i))
+            .collect();
+        let chunk = super::tune_cmd::chunk_for(jobs.len(), pool.current_num_threads());
         pool.install(|| {
-            (0..objective.cases(s).len())
-                .into_par_iter()
-                .map(|i| objective.scenario(&preset, s, i))
+            jobs.par_chunks(chunk)
+                .flat_map_iter(|c| objective.scenarios_many(c))
                 .collect()
         })
     };

@@ -283,10 +283,12 @@ fn run_rows(
         );
         pb
     });
-    let result = ordered::run_ordered(
+    // Each thread walks its runs in batches (biped_core::batch), taking them from the shared
+    // queue as lanes free up; the rows come back in run order.
+    let result = ordered::run_ordered_stream(
         runs,
         jobs,
-        |r| sweep.run(r),
+        |next, put| sweep.run_stream(next, put),
         |_, row| {
             // Each row to the file system as it comes (one write per run, which takes
             // milliseconds at least): a kill loses no finished run.

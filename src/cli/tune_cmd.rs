@@ -21,7 +21,7 @@ use biped_core::jobs::{tune_evaluations, tune_tasks};
 use biped_core::preset::{map_part, tune_part};
 use biped_core::sweep::SweepDef;
 use biped_core::tune::{
-    evaluate, evaluate_scenario, Candidate, CandidateKind, Evaluation, FreeDef, GenerationStat,
+    evaluate, evaluate_scenarios, Candidate, CandidateKind, Evaluation, FreeDef, GenerationStat,
     Problem, ScenarioResult, Search, Spec, Split, TuneResult, MAP_PREFIX,
 };
 use plotters::prelude::*;
@@ -230,27 +230,38 @@ fn new_search(spec: &Spec) -> Result<Search, CliError> {
 
 /// Evaluates a batch of candidates on the pool: every scenario of every candidate is one task
 /// (the core's [`tune_tasks`], as the page's workers get them), so a lone candidate (the start,
-/// the final check) uses every thread too. The result is in index order whatever ran where.
+/// the final check) uses every thread too; each thread walks a share of the tasks together in
+/// the core's batches (`biped_core::batch`). The result is in index order whatever ran where.
 fn evaluate_batch(
     pool: &rayon::ThreadPool,
     problem: &Problem,
     cs: &[Candidate],
     progress: Option<&indicatif::ProgressBar>,
 ) -> Vec<Evaluation> {
-    let tasks = tune_tasks(problem, cs);
+    let tasks: Vec<(usize, Split, usize)> = tune_tasks(problem, cs)
+        .iter()
+        .map(|t| (t.candidate, t.split, t.scenario))
+        .collect();
     let results: Vec<ScenarioResult> = pool.install(|| {
         tasks
-            .par_iter()
-            .map(|t| {
-                let r = evaluate_scenario(problem, &cs[t.candidate], t.split, t.scenario);
+            .par_chunks(chunk_for(tasks.len(), pool.current_num_threads()))
+            .flat_map_iter(|chunk| {
+                let r = evaluate_scenarios(problem, cs, chunk);
                 if let Some(pb) = progress {
-                    pb.inc(1);
+                    pb.inc(chunk.len() as u64);
                 }
                 r
             })
             .collect()
     });
     tune_evaluations(problem, cs, &results)
+}
+
+/// Tasks per batch for `n` tasks on `threads` threads: enough for the core's batch lanes,
+/// small enough that every thread gets a few batches (rayon balances them).
+pub(super) fn chunk_for(n: usize, threads: usize) -> usize {
+    let lanes = biped_core::batch::LANES;
+    n.div_ceil(4 * threads.max(1)).clamp(lanes, 8 * lanes)
 }
 
 /// The whole search in this process. With `--out` the files are staged (`output::Staged`):

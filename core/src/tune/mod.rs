@@ -46,8 +46,9 @@ pub use objective::{
 };
 pub use score::{ScenarioResult, COT_TARGET, TORSO_BOUND_RAD};
 pub use search::{
-    combine, evaluate, evaluate_scenario, Candidate, CandidateKind, Evaluation, FreeValues,
-    GenerationStat, Search, TuneResult,
+    combine, combine_tasks, evaluate, evaluate_many, evaluate_scenario, evaluate_scenarios,
+    scenario_tasks, Candidate, CandidateKind, Evaluation, FreeValues, GenerationStat, Search,
+    TuneResult,
 };
 pub use spec::{FreeDef, Method, Spec, MAP_PREFIX, MAX_BUDGET, MAX_FREE};
 

@@ -17,8 +17,10 @@
 
 use super::score::{efficiency_grade, push_value, ScenarioResult};
 use super::spec::{short, tune_err, MAP_PREFIX};
+use crate::batch;
 use crate::error::Error;
 use crate::events::{self, Action, Event, Push};
+use crate::metrics::Summary;
 use crate::preset::{apply_set, param_or_err, Kind, Preset, Scale};
 use crate::run::DEFAULT_DURATION_S;
 use crate::scenarios::{reach, REACH_MSM_TOLERANCE};
@@ -283,14 +285,58 @@ impl Objective {
     /// Walks scenario `i` of `split` on `candidate` and grades it (a scenario the candidate
     /// cannot walk, e.g. for a broken constraint, scores 0 with the reason).
     pub fn scenario(&self, candidate: &Preset, split: Split, i: usize) -> ScenarioResult {
+        match self.scenario_preset(candidate, split, i) {
+            Ok((case, p)) => self.grade(case, &p, super::walk_scenario(&p, self.duration)),
+            Err(invalid) => *invalid,
+        }
+    }
+
+    /// [`Objective::scenario`] of each `(candidate, split, i)`, in their order, the walks taken
+    /// together in batches ([`crate::batch`]): the same results, bit for bit.
+    pub fn scenarios_many(&self, jobs: &[(&Preset, Split, usize)]) -> Vec<ScenarioResult> {
+        let mut out: Vec<Option<ScenarioResult>> = jobs.iter().map(|_| None).collect();
+        let mut walks = Vec::with_capacity(jobs.len());
+        let mut walked = Vec::with_capacity(jobs.len());
+        for (k, &(candidate, split, i)) in jobs.iter().enumerate() {
+            match self.scenario_preset(candidate, split, i) {
+                Ok((case, p)) => {
+                    walks.push((p, self.duration));
+                    walked.push((k, case));
+                }
+                Err(invalid) => out[k] = Some(*invalid),
+            }
+        }
+        let results = batch::walk_many(&walks, |_, _| {});
+        for (((k, case), (p, _)), w) in walked.into_iter().zip(&walks).zip(results) {
+            out[k] = Some(self.grade(case, p, w.map(|w| w.summary())));
+        }
+        out.into_iter()
+            .map(|r| r.expect("every scenario is graded"))
+            .collect()
+    }
+
+    /// The case and preset scenario `i` of `split` walks for `candidate`, or the result of a
+    /// scenario that cannot be walked.
+    fn scenario_preset(
+        &self,
+        candidate: &Preset,
+        split: Split,
+        i: usize,
+    ) -> Result<(&Case, Preset), Box<ScenarioResult>> {
         let Some(case) = self.cases(split).get(i) else {
-            return ScenarioResult::invalid("?", format!("no scenario {i} in this split"));
+            return Err(Box::new(ScenarioResult::invalid(
+                "?",
+                format!("no scenario {i} in this split"),
+            )));
         };
-        let p = match case.preset(candidate) {
-            Ok(p) => p,
-            Err(e) => return ScenarioResult::invalid(&case.name, e.to_string()),
-        };
-        match super::walk_scenario(&p, self.duration) {
+        case.preset(candidate)
+            .map(|p| (case, p))
+            .map_err(|e| Box::new(ScenarioResult::invalid(&case.name, e.to_string())))
+    }
+
+    /// The grade of `case`'s walk of `p` (its summary, or why it could not be walked).
+    fn grade(&self, case: &Case, p: &Preset, walk: Result<Summary, Error>) -> ScenarioResult {
+        match walk {
             Ok(s) => {
                 let mut r = ScenarioResult::of(
                     &case.name,

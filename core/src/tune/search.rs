@@ -157,6 +157,81 @@ pub fn combine(
     }
 }
 
+/// [`evaluate_scenario`] of each task `(candidate, split, i)`, in their order, the walks taken
+/// together in batches ([`crate::batch`]): the same results, bit for bit.
+pub fn evaluate_scenarios(
+    problem: &Problem,
+    candidates: &[Candidate],
+    tasks: &[(usize, Split, usize)],
+) -> Vec<ScenarioResult> {
+    let presets: Vec<Result<Preset, Error>> = candidates.iter().map(candidate_preset).collect();
+    let mut out: Vec<Option<ScenarioResult>> = tasks.iter().map(|_| None).collect();
+    let mut jobs = Vec::with_capacity(tasks.len());
+    let mut ids = Vec::with_capacity(tasks.len());
+    for (k, &(c, split, i)) in tasks.iter().enumerate() {
+        match &presets[c] {
+            Ok(p) => {
+                jobs.push((p, split, i));
+                ids.push(k);
+            }
+            Err(_) => out[k] = Some(evaluate_scenario(problem, &candidates[c], split, i)),
+        }
+    }
+    for (k, r) in ids.into_iter().zip(problem.objective.scenarios_many(&jobs)) {
+        out[k] = Some(r);
+    }
+    out.into_iter()
+        .map(|r| r.expect("every task is evaluated"))
+        .collect()
+}
+
+/// Every scenario of every candidate, as tasks `(candidate, split, i)`: by candidate, its
+/// training split first, then (when it asks for it) its held-out one.
+pub fn scenario_tasks(problem: &Problem, candidates: &[Candidate]) -> Vec<(usize, Split, usize)> {
+    let mut tasks = Vec::new();
+    for (k, c) in candidates.iter().enumerate() {
+        let splits: &[Split] = if c.heldout {
+            &[Split::Train, Split::Heldout]
+        } else {
+            &[Split::Train]
+        };
+        for &s in splits {
+            tasks.extend((0..problem.objective.cases(s).len()).map(|i| (k, s, i)));
+        }
+    }
+    tasks
+}
+
+/// The candidates' evaluations from the results of their [`scenario_tasks`] (in that order).
+pub fn combine_tasks(
+    problem: &Problem,
+    candidates: &[Candidate],
+    tasks: &[(usize, Split, usize)],
+    results: Vec<ScenarioResult>,
+) -> Vec<Evaluation> {
+    let mut trains: Vec<Vec<ScenarioResult>> = vec![Vec::new(); candidates.len()];
+    let mut helds: Vec<Vec<ScenarioResult>> = vec![Vec::new(); candidates.len()];
+    for (&(k, s, _), r) in tasks.iter().zip(results) {
+        match s {
+            Split::Train => trains[k].push(r),
+            Split::Heldout => helds[k].push(r),
+        }
+    }
+    candidates
+        .iter()
+        .zip(trains.into_iter().zip(helds))
+        .map(|(c, (train, held))| combine(problem, c, train, c.heldout.then_some(held)))
+        .collect()
+}
+
+/// Evaluates candidates on one thread, their walks taken together in batches: every scenario
+/// of each, then [`combine`] (the same evaluations as [`evaluate`] of each, bit for bit).
+pub fn evaluate_many(problem: &Problem, candidates: &[Candidate]) -> Vec<Evaluation> {
+    let tasks = scenario_tasks(problem, candidates);
+    let results = evaluate_scenarios(problem, candidates, &tasks);
+    combine_tasks(problem, candidates, &tasks, results)
+}
+
 /// Evaluates a candidate on one thread: every scenario in order, then [`combine`].
 pub fn evaluate(problem: &Problem, candidate: &Candidate) -> Evaluation {
     let run = |split: Split| -> Vec<ScenarioResult> {
@@ -512,7 +587,7 @@ impl Search {
             if cs.is_empty() {
                 break;
             }
-            let evals: Vec<Evaluation> = cs.iter().map(|c| evaluate(&problem, c)).collect();
+            let evals = evaluate_many(&problem, &cs);
             self.tell(&evals)?;
             evals.iter().for_each(&mut sink);
         }

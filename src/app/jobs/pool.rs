@@ -25,6 +25,9 @@ pub enum Outcome {
     },
 }
 
+/// Runs a thread takes at a time: one batch of the core's lanes.
+const CHUNK: usize = biped_core::batch::LANES;
+
 /// Threads working on one job.
 pub struct Pool {
     stop: Arc<AtomicBool>,
@@ -58,23 +61,29 @@ impl Pool {
                     let (stop, next, runner, tx) =
                         (st.clone(), next.clone(), runner.clone(), tx.clone());
                     std::thread::spawn(move || loop {
-                        let index = next.fetch_add(1, Ordering::Relaxed);
-                        if index >= runs.min(runner.runs()) || stop.load(Ordering::Relaxed) {
+                        // A batch's worth of runs at a time (their walks stepped together in
+                        // the core's lanes, the same rows as one by one).
+                        let start = next.fetch_add(CHUNK, Ordering::Relaxed);
+                        let end = (start + CHUNK).min(runs.min(runner.runs()));
+                        if start >= end || stop.load(Ordering::Relaxed) {
                             break;
                         }
-                        let out = match runner.run(index).map(|r| serde_json::to_string(&r)) {
-                            Ok(Ok(text)) => Outcome::Row { index, text },
-                            Ok(Err(e)) => Outcome::Failed {
-                                index: Some(index),
-                                message: e.to_string(),
-                            },
-                            Err(e) => Outcome::Failed {
-                                index: Some(index),
-                                message: e.to_string(),
-                            },
-                        };
-                        if stop.load(Ordering::Relaxed) || tx.send(out).is_err() {
-                            break;
+                        let indices: Vec<usize> = (start..end).collect();
+                        for (index, row) in indices.iter().copied().zip(runner.run_many(&indices)) {
+                            let out = match row.map(|r| serde_json::to_string(&r)) {
+                                Ok(Ok(text)) => Outcome::Row { index, text },
+                                Ok(Err(e)) => Outcome::Failed {
+                                    index: Some(index),
+                                    message: e.to_string(),
+                                },
+                                Err(e) => Outcome::Failed {
+                                    index: Some(index),
+                                    message: e.to_string(),
+                                },
+                            };
+                            if stop.load(Ordering::Relaxed) || tx.send(out).is_err() {
+                                return;
+                            }
                         }
                     })
                 })
