@@ -249,8 +249,11 @@ fn fault_a_sweep_killed_at_random_points_resumes_to_the_same_bytes() {
             extra.push("--resume");
         }
         first = false;
-        // Anywhere in the first half of the whole sweep's time: each try gets further.
-        let delay = Duration::from_millis(rng.below(whole.as_millis() as u64 / 2 + 1));
+        // Anywhere in the first half of the whole run's time, plus a tenth of it per kill so far:
+        // a try that was killed before writing anything (process start-up, a batch not yet in)
+        // cannot repeat for ever, and by the tenth try the delay is past the whole run's time.
+        let ms = whole.as_millis() as u64;
+        let delay = Duration::from_millis(rng.below(ms / 2 + 1) + kills * ms / 10);
         if run_or_kill(&sweep_args(&extra), delay) {
             break;
         }
@@ -333,7 +336,11 @@ fn fault_a_tune_killed_at_random_points_resumes_to_the_same_bytes() {
             extra.push("--resume");
         }
         first = false;
-        let delay = Duration::from_millis(rng.below(whole.as_millis() as u64 / 2 + 1));
+        // Anywhere in the first half of the whole run's time, plus a tenth of it per kill so far:
+        // a try that was killed before writing anything (process start-up, a batch not yet in)
+        // cannot repeat for ever, and by the tenth try the delay is past the whole run's time.
+        let ms = whole.as_millis() as u64;
+        let delay = Duration::from_millis(rng.below(ms / 2 + 1) + kills * ms / 10);
         if run_or_kill(&tune_args(TUNE_SPEC, &extra), delay) {
             break;
         }
