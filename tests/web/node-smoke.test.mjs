@@ -105,7 +105,7 @@ for (const which of ['nodejs', 'site']) {
     test(`core_csv('${CSV_EVENT_LINK}') with events equals biped run's trace.csv byte for byte`, () => {
       const got = modules[which].core_csv(CSV_EVENT_LINK, 0);
       const want = cliCsv(CSV_EVENT_LINK, 1.5);
-      assert.match(got.split('\n')[0], /fx_ext,fy_ext$/);
+      assert.match(got.split("\n")[0], /(^|,)fx_ext,fy_ext(,|$)/);
       const diff = firstDifference(got, want);
       assert.equal(diff, null, diff ?? '');
     });
