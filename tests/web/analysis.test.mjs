@@ -131,15 +131,26 @@ for (const backend of BACKENDS) {
       const page = main.page;
       await page.evaluate(() => window.biped.speed(1));
       const s0 = await state(page);
-      assert.equal(await page.evaluate((o) => window.biped.push_test(o), PUSH), '');
-      const seen = new Set();
+      // Progress is watched in the page (every millisecond): the searches can all finish between
+      // two polls from here on a quiet machine.
+      assert.equal(await page.evaluate((o) => {
+        const why = window.biped.push_test(o);
+        const seen = new Set();
+        /** @type {any} */ (window).__pushSeen = seen;
+        const iv = setInterval(() => {
+          const d = JSON.parse(window.biped.push_state()).done;
+          seen.add(d);
+          if (d >= 4) clearInterval(iv);
+        }, 1);
+        return why;
+      }, PUSH), '');
       const t0 = Date.now();
       let p;
       do {
         await sleep(250);
         p = await pushState(page);
-        seen.add(p.done);
       } while ((p.running || p.done < p.total) && Date.now() - t0 < T_JOB);
+      const seen = new Set(await page.evaluate(() => [.../** @type {any} */ (window).__pushSeen]));
       assert.equal(p.total, 4);
       assert.equal(p.done, 4);
       assert.deepEqual(p.notices, []);
