@@ -78,29 +78,44 @@ mod smoke {
         }
 
         /// Writes the screenshot and the reports; the first failure is the error.
-        fn write(&mut self, image: &ColorImage) -> Result<(), String> {
-            let err = |what: &str, e: &dyn std::fmt::Display| {
-                format!("smoke: {}: {what}: {e}", self.dir.display())
+        fn write(&mut self, image: &ColorImage) -> Result<(), SmokeError> {
+            let dir = self.dir.clone();
+            let err = |file: &'static str| {
+                let dir = dir.clone();
+                move |e: Box<dyn std::error::Error + Send + Sync>| SmokeError {
+                    dir,
+                    file,
+                    message: e.to_string(),
+                }
             };
-            std::fs::create_dir_all(&self.dir).map_err(|e| err("create", &e))?;
+            std::fs::create_dir_all(&self.dir).map_err(|e| err("(the folder)")(e.into()))?;
             let layout = serde_json::to_string_pretty(&self.app.screen.report.info())
-                .map_err(|e| err("layout.json", &e))?;
+                .map_err(|e| err("layout.json")(e.into()))?;
             let state = serde_json::to_string_pretty(&self.app.state())
-                .map_err(|e| err("state.json", &e))?;
+                .map_err(|e| err("state.json")(e.into()))?;
             std::fs::write(self.dir.join("layout.json"), layout)
-                .map_err(|e| err("layout.json", &e))?;
+                .map_err(|e| err("layout.json")(e.into()))?;
             std::fs::write(self.dir.join("state.json"), state)
-                .map_err(|e| err("state.json", &e))?;
+                .map_err(|e| err("state.json")(e.into()))?;
             let file = std::fs::File::create(self.dir.join("desktop.png"))
-                .map_err(|e| err("desktop.png", &e))?;
+                .map_err(|e| err("desktop.png")(e.into()))?;
             let [w, h] = image.size;
             let mut png = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
             png.set_color(png::ColorType::Rgba);
             png.set_depth(png::BitDepth::Eight);
             png.write_header()
                 .and_then(|mut out| out.write_image_data(image.as_raw()))
-                .map_err(|e| err("desktop.png", &e))
+                .map_err(|e| err("desktop.png")(e.into()))
         }
+    }
+
+    /// A smoke report that could not be written.
+    #[derive(Debug, thiserror::Error)]
+    #[error("smoke: {}: {file}: {message}", dir.display())]
+    pub struct SmokeError {
+        dir: PathBuf,
+        file: &'static str,
+        message: String,
     }
 
     impl App for Smoke {
